@@ -22,7 +22,7 @@ import time
 import numpy as np
 
 from dvatool.config import load_config
-from dvatool.corrugation.analysis import build_corrugation
+from dvatool.corrugation.run import build_corrugation
 from dvatool.corrugation.track import finite_beam_receptance
 
 CONFIG = "configs/metro_curve.toml"

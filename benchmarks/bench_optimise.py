@@ -1,6 +1,6 @@
 """Benchmark: H-infinity absorber design on the bench config, ours vs a generic baseline.
 
-Ours: :func:`dvatool.optimise.optimise_absorbers` (log-parameters, bounded Nelder-Mead, band
+Ours: :func:`dvatool.design.optimise.optimise_absorbers` (log-parameters, bounded Nelder-Mead, band
 peak by a grid spaced by the damping plus parabolic refinement; the timing includes the final
 re-evaluation with the core's peak finder and the report). Baseline, in the same run: a plain
 ``scipy.optimize.minimize(method="Nelder-Mead")`` on (k_a, c_a) of the peak of |R| over a dense
@@ -25,11 +25,11 @@ from pathlib import Path
 
 import numpy as np
 
-from dvatool.absorber import mode_attenuation, rolling_receptance_with
 from dvatool.config import load_config
-from dvatool.design import build_model, design_absorbers
-from dvatool.optimise import Goal, optimise_absorbers
-from dvatool.peaks import band_edges
+from dvatool.design.absorber import mode_attenuation, rolling_receptance_with
+from dvatool.design.optimise import Goal, optimise_absorbers
+from dvatool.design.run import build_model, design_absorbers
+from dvatool.model.peaks import band_edges
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "ltn_inrets_bench.toml"
 STATION = "wheel_left"

@@ -23,8 +23,8 @@ from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from dvatool.absorber import Absorber, equal_peak_design, rolling_receptance_with  # noqa: E402
-from dvatool.wheelset import TWO_PI, Shaft, shaft_line_model  # noqa: E402
+from dvatool.design.absorber import Absorber, equal_peak_design, rolling_receptance_with  # noqa: E402
+from dvatool.model.wheelset import TWO_PI, Shaft, shaft_line_model  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

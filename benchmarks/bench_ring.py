@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from dvatool.config import load_config
-from dvatool.materials import material_library
-from dvatool.ringdesign import run_rings
+from dvatool.materials.models import material_library
+from dvatool.ring.run import run_rings
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "ltn_inrets_bench_ring.toml"
 
@@ -55,7 +55,7 @@ def best_of(fun, repeat=5):
 
 
 def main() -> None:
-    from dvatool.ring import receptance_with_rings
+    from dvatool.ring.mounted import receptance_with_rings
 
     config = load_config(CONFIG)
     library = material_library(config)

@@ -3,18 +3,18 @@
 Run: ``python benchmarks/bench_sensitivity.py [--samples 1000000] [--workers 2]``.
 
 Prints, in the same run:
-- designs per second of ``dvatool.sensitivity.monte_carlo`` on the bench config with the first
+- designs per second of ``dvatool.sensitivity.study.monte_carlo`` on the bench config with the first
   absorber (A1, mode 1) scattered: inertia +-2 %, stiffness +-10 %, damping +-20 % (uniform),
   the host and A2 as designed ("one absorber perturbed");
 - the same with the config's own [sensitivity.scatter] (host frequency scattered too: the
   peak without absorber is then found per design as well);
 - a straightforward baseline: a Python loop over designs, each evaluating the core receptance
-  (``dvatool.receptance.rolling_receptance``) on a dense 20,000-point grid over the band and
+  (``dvatool.model.receptance.rolling_receptance``) on a dense 20,000-point grid over the band and
   taking its maximum; the ratio of the two per-design times and the largest difference in dB
   between the two on the same designs;
 - the peak resident memory of the main process and of the largest worker process (bounded:
   designs are evaluated in chunks of 16,384; runs of >= 4 chunks go to forked worker
-  processes, see ``dvatool.sensitivity.evaluate_chunks``).
+  processes, see ``dvatool.sensitivity.study.evaluate_chunks``).
 
 Timings are noisy when other jobs share the cores: the ratio, measured in the same run, is the
 number to compare; the load average is printed.
@@ -35,11 +35,11 @@ from pathlib import Path
 
 import numpy as np
 
-from dvatool import sensitivity as se
-from dvatool.absorber import absorber_arrays
 from dvatool.config import load_config
-from dvatool.design import run_design
-from dvatool.receptance import rolling_receptance
+from dvatool.design.absorber import absorber_arrays
+from dvatool.design.run import run_design
+from dvatool.model.receptance import rolling_receptance
+from dvatool.sensitivity import study as se
 
 BENCH = Path(__file__).resolve().parents[1] / "configs" / "ltn_inrets_bench.toml"
 

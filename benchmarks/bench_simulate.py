@@ -24,10 +24,10 @@ import numpy as np
 
 def main(path: str) -> None:
 
-    from dvatool import simulate_kernel
     from dvatool.config import load_config
-    from dvatool.simulate import Dwell
-    from dvatool.simulate_run import rig_setup, run_cases, simulation
+    from dvatool.simulate import kernel as simulate_kernel
+    from dvatool.simulate.model import Dwell
+    from dvatool.simulate.run import rig_setup, run_cases, simulation
 
     setup = rig_setup(load_config(path), path)
     warm = simulation(setup, with_absorbers=True)

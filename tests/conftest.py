@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from dvatool.config import load_config
-from dvatool.wheelset import modal_model
+from dvatool.model.wheelset import modal_model
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ROOT / "configs"

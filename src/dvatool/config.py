@@ -555,7 +555,7 @@ class ScatterSpec(Section):
 
 
 class ScatterSection(Section):
-    """``[sensitivity.scatter]``: the parameters of dvatool.sensitivity.PARAMETERS."""
+    """``[sensitivity.scatter]``: the parameters of dvatool.sensitivity.study.PARAMETERS."""
 
     inertia: ScatterSpec | None = None
     stiffness: ScatterSpec | None = None
@@ -1249,8 +1249,8 @@ def load_materials_file(path: str | Path) -> dict[str, MaterialSpec]:
 
 
 def shipped_materials_path() -> Path:
-    """The materials library shipped with dvatool (``dvatool/data/materials.toml``)."""
-    return Path(__file__).parent / "data" / "materials.toml"
+    """The materials library shipped with dvatool (``dvatool/materials/data/materials.toml``)."""
+    return Path(__file__).parent / "materials" / "data" / "materials.toml"
 
 
 def ring_material_problems(config: Config, kinds: dict[str, str]) -> list[Problem]:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dvatool.wheelset import Shaft, polar_moment, shaft_line_model, two_inertia_frequency_hz
+from dvatool.model.wheelset import Shaft, polar_moment, shaft_line_model, two_inertia_frequency_hz
 
 
 @pytest.mark.parametrize("elements", [10, 50, 400])

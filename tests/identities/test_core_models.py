@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from dvatool.absorber import Absorber, equal_peak_design, rolling_receptance_with
 from dvatool.config import parse_config
-from dvatool.design import build_model
-from dvatool.receptance import assembled_receptance, rolling_receptance
-from dvatool.wheelset import (
+from dvatool.design.absorber import Absorber, equal_peak_design, rolling_receptance_with
+from dvatool.design.run import build_model
+from dvatool.model.receptance import assembled_receptance, rolling_receptance
+from dvatool.model.wheelset import (
     TWO_PI,
     Shaft,
     polar_moment,

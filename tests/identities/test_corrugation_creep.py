@@ -1,6 +1,6 @@
 """Creep laws: analytic derivatives against central differences, linear and saturated limits.
 
-Sources: module docstring of dvatool.corrugation.creep (Kalker 1967; Shen, Hedrick & Elkins
+Sources: module docstring of dvatool.wheelrail.creep (Kalker 1967; Shen, Hedrick & Elkins
 1983; Polach, Wear 258, 2005; exponential saturation); physics.md §4a ("alpha = (2/3) F/N since
 ab ∝ N^(2/3); beta = C"; "above saturation beta is small and with falling friction negative").
 """
@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dvatool.corrugation.creep import CREEP_LAWS, CreepLaw
+from dvatool.wheelrail.creep import CREEP_LAWS, CreepLaw
 
 C0, N0, MU = 6.0e6, 5.0e4, 0.35
 

@@ -12,7 +12,6 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from dvatool.config import parse_config, read_toml
-from dvatool.corrugation.analysis import build_corrugation
 from dvatool.corrugation.growth import (
     OperatingPoint,
     creep_loop_unstable,
@@ -22,6 +21,7 @@ from dvatool.corrugation.growth import (
     roll_slip_denominator,
     roll_slip_flags,
 )
+from dvatool.corrugation.run import build_corrugation
 
 CONFIG = "configs/metro_curve.toml"
 

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 
 from dvatool.config import parse_config, read_toml
-from dvatool.corrugation.analysis import build_corrugation
-from dvatool.scaling import scale_config_document
-from dvatool.wheelset import TWO_PI
+from dvatool.corrugation.run import build_corrugation
+from dvatool.model.wheelset import TWO_PI
+from dvatool.scaling.rules import scale_config_document
 from tests.conftest import CONFIGS
 
 E = 0.25

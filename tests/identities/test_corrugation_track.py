@@ -11,7 +11,6 @@ import dataclasses
 import numpy as np
 import pytest
 
-from dvatool.corrugation.contact import hertz_contact
 from dvatool.corrugation.track import (
     Rail,
     Support,
@@ -22,6 +21,7 @@ from dvatool.corrugation.track import (
     rail_section,
     state_space_continuous,
 )
+from dvatool.wheelrail.contact import hertz_contact
 
 SUPPORT = Support(5e8, 0.25, 150.0, 6e7, 1.0, 0.6, 3e7, 0.25)
 EB = rail_section("UIC60", timoshenko=False)

@@ -1,4 +1,4 @@
-"""Limits and consistency of the absorber optimisers (dvatool.optimise)."""
+"""Limits and consistency of the absorber optimisers (dvatool.design.optimise)."""
 
 from __future__ import annotations
 
@@ -9,10 +9,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from dvatool.absorber import mode_attenuation
 from dvatool.config import load_config
-from dvatool.design import build_model, design_absorbers
-from dvatool.optimise import (
+from dvatool.design.absorber import mode_attenuation
+from dvatool.design.optimise import (
     Goal,
     _Problem,
     loss_factor_design,
@@ -20,6 +19,7 @@ from dvatool.optimise import (
     optimise_absorbers,
     scaled_model,
 )
+from dvatool.design.run import build_model, design_absorbers
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 

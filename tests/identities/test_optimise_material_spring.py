@@ -1,7 +1,7 @@
-"""One material-constrained tuning for every material spring (dvatool.optimise.MaterialSpring).
+"""One material-constrained tuning for every material spring (dvatool.design.optimise.MaterialSpring).
 
 The constant-loss-factor springs (hysteretic, Voigt) and a ring's g G*(f, T) go through the
-same routine, :func:`dvatool.optimise.material_design`; these tests check the springs at their
+same routine, :func:`dvatool.design.optimise.material_design`; these tests check the springs at their
 tuning and that the cases that are the same physics give the same design.
 """
 
@@ -14,17 +14,17 @@ import numpy as np
 import pytest
 
 from dvatool.config import MaterialSpec, load_config
-from dvatool.design import build_model, design_absorbers
-from dvatool.materials import Material, material_library
-from dvatool.optimise import (
+from dvatool.design.optimise import (
     hysteretic_spring,
     loss_factor_design,
     material_design,
     voigt_spring,
 )
-from dvatool.ring import material_spring
-from dvatool.ringdesign import run_rings
-from dvatool.wheelset import TWO_PI
+from dvatool.design.run import build_model, design_absorbers
+from dvatool.materials.models import Material, material_library
+from dvatool.model.wheelset import TWO_PI
+from dvatool.ring.mounted import material_spring
+from dvatool.ring.run import run_rings
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 J_A = 2.04722e-3  # kg m^2, bench A1 (physics.md §2)

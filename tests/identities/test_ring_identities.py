@@ -11,14 +11,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from dvatool.materials import (
+from dvatool.materials.models import (
     arrhenius_log_shift,
     fractional_zener_modulus,
     prony_modulus,
     table_modulus,
     wlf_log_shift,
 )
-from dvatool.ring import (
+from dvatool.ring.mounted import (
     RingConstraints,
     annulus_stiffness,
     half_rings_inertia,
@@ -177,10 +177,10 @@ def test_shifts_vanish_at_reference_and_are_monotonic():
 def test_ring_receptance_equals_direct_assembly():
     """receptance_with_rings (Woodbury, G*(f, T) spring) equals assembling the host's modal
     equations plus one degree of freedom per absorber and solving at each frequency."""
-    from dvatool.absorber import Absorber
-    from dvatool.materials import shipped_library
-    from dvatool.ring import Mounted, receptance_with_rings
-    from dvatool.wheelset import modal_model
+    from dvatool.design.absorber import Absorber
+    from dvatool.materials.models import shipped_library
+    from dvatool.model.wheelset import modal_model
+    from dvatool.ring.mounted import Mounted, receptance_with_rings
 
     model = modal_model(
         ["wheel_left", "gear", "wheel_right"],

@@ -1,6 +1,6 @@
-"""The batched peak finder (dvatool.fastpeak) against the core's dense-grid peak finder.
+"""The batched peak finder (dvatool.model.fastpeak) against the core's dense-grid peak finder.
 
-Reference: ``dvatool.peaks.find_peak`` on ``dvatool.receptance.rolling_receptance`` (an
+Reference: ``dvatool.model.peaks.find_peak`` on ``dvatool.model.receptance.rolling_receptance`` (an
 independent implementation of the same receptance): a log grid spaced by half the smallest
 damping ratio present, then golden-section refinement. Tolerance 0.01 dB (physics.md §2:
 "Peaks must be located to 0.01 dB").
@@ -13,11 +13,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from dvatool import fastpeak as fp
-from dvatool.absorber import equal_peak_design
-from dvatool.peaks import band_edges, find_peak
-from dvatool.receptance import rolling_receptance
-from dvatool.wheelset import modal_model
+from dvatool.design.absorber import equal_peak_design
+from dvatool.model import fastpeak as fp
+from dvatool.model.peaks import band_edges, find_peak
+from dvatool.model.receptance import rolling_receptance
+from dvatool.model.wheelset import modal_model
 
 TOL_DB = 0.01
 

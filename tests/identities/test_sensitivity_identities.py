@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dvatool import sensitivity as se
-from dvatool.design import run_design
+from dvatool.design.run import run_design
+from dvatool.sensitivity import study as se
 
 
 @pytest.fixture(scope="module")
@@ -110,7 +110,7 @@ def test_fast_path_equals_eigenvalue_path_on_scattered_bench(study):
     """Tracked poles (the fast path) against every design's own eigenvalues, on Monte Carlo
     designs of the bench (the absorber scattered +-20 %, host frequency 3 %): same band peaks
     to 0.01 dB (in practice to round-off)."""
-    from dvatool import fastpeak as fp
+    from dvatool.model import fastpeak as fp
 
     rng = np.random.default_rng(11)
     n = 400

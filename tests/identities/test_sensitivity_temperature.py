@@ -2,8 +2,8 @@
 
 The fast evaluator (poles of the spring frozen at the pole frequency, then Newton on |R|^2
 with the true k*(omega, T)) is checked against a dense grid of the core ring receptance
-(:func:`dvatool.ring.receptance_with_rings`, 20,000 log-spaced points over the band), and the
-design point against ``dvatool ring`` (:func:`dvatool.ringdesign.run_rings`).
+(:func:`dvatool.ring.mounted.receptance_with_rings`, 20,000 log-spaced points over the band), and the
+design point against ``dvatool ring`` (:func:`dvatool.ring.run.run_rings`).
 """
 
 from __future__ import annotations
@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dvatool import sensitivity as se
 from dvatool.config import load_config
-from dvatool.materials import material_library
-from dvatool.peaks import band_edges
-from dvatool.ring import Mounted, receptance_with_rings
+from dvatool.materials.models import material_library
+from dvatool.model.peaks import band_edges
+from dvatool.ring.mounted import Mounted, receptance_with_rings
+from dvatool.sensitivity import study as se
 
 RING = Path(__file__).resolve().parents[2] / "configs" / "ltn_inrets_bench_ring.toml"
 
@@ -102,7 +102,7 @@ def test_temperature_map_and_monte_carlo(ring_case):
 
 
 def test_temperature_refused_without_a_ring(bench_config):
-    from dvatool.design import run_design
+    from dvatool.design.run import run_design
 
     bench = run_design(bench_config)
     study = se.make_study(bench.model, bench.station, bench.absorbers)
@@ -113,7 +113,7 @@ def test_temperature_refused_without_a_ring(bench_config):
 def test_batch_monte_carlo_of_a_ring_config_studies_the_ring(tmp_path):
     """``dvatool batch``'s Monte Carlo analysis takes the realised ring too, so a temperature
     scatter works there as in ``dvatool sensitivity``."""
-    from dvatool.batch import BatchOptions, _run_monte_carlo
+    from dvatool.batch.run import BatchOptions, _run_monte_carlo
     from dvatool.config import parse_config, read_toml
 
     path = tmp_path / "ring.toml"

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from dvatool.config import load_config
-from dvatool.corrugation.creep import CreepLaw
-from dvatool.simulate import (
+from dvatool.model.wheelset import TorsionModel
+from dvatool.simulate.model import (
     Contact,
     Dwell,
     SineSweep,
@@ -26,8 +26,8 @@ from dvatool.simulate import (
     no_creep,
     prepare,
 )
-from dvatool.simulate_run import rig_setup
-from dvatool.wheelset import TorsionModel
+from dvatool.simulate.run import rig_setup
+from dvatool.wheelrail.creep import CreepLaw
 
 RIG = Path(__file__).parents[2] / "configs" / "ltn_inrets_rig.toml"
 

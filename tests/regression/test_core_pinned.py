@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from dvatool.design import run_design
+from dvatool.design.run import run_design
 
 PINNED = {
     # config fixture: {mode: attenuation dB}
@@ -25,7 +25,7 @@ def test_pinned_attenuations(fixture, request):
 
 
 def test_pinned_metro_modes(metro_config):
-    from dvatool.design import build_model
+    from dvatool.design.run import build_model
 
     model = build_model(metro_config)
     assert model.frequencies_hz[1] == pytest.approx(58.6225, abs=1e-3)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from dvatool.config import load_config
-from dvatool.corrugation.analysis import run_corrugation
+from dvatool.corrugation.run import run_corrugation
 
 CONFIG = "configs/metro_curve.toml"
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from dvatool.config import load_config, parse_config, read_toml
-from dvatool.design import run_design
+from dvatool.design.run import run_design
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 

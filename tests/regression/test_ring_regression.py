@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from dvatool.config import load_config
-from dvatool.materials import material_library
-from dvatool.ringdesign import run_rings
+from dvatool.materials.models import material_library
+from dvatool.ring.run import run_rings
 
 CONFIG = Path(__file__).resolve().parents[2] / "configs" / "ltn_inrets_bench_ring.toml"
 

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dvatool import sensitivity as se
-from dvatool.design import run_design
+from dvatool.design.run import run_design
+from dvatool.sensitivity import study as se
 
 FACTORS = np.array([0.5, 0.8, 1.2, 1.5])
 PINNED = {

@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from dvatool.config import load_config
-from dvatool.simulate import SineSweep
-from dvatool.simulate_run import SimulateReport, rig_setup, run_cases
+from dvatool.simulate.model import SineSweep
+from dvatool.simulate.run import SimulateReport, rig_setup, run_cases
 
 RIG = Path(__file__).parents[2] / "configs" / "ltn_inrets_rig.toml"
 

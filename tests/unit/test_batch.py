@@ -10,8 +10,15 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from dvatool import batch
-from dvatool.batch import Analysis, AnalysisOutput, config_ids, expand_paths, make_jobs, run_batch
+from dvatool.batch import run as batch
+from dvatool.batch.run import (
+    Analysis,
+    AnalysisOutput,
+    config_ids,
+    expand_paths,
+    make_jobs,
+    run_batch,
+)
 from dvatool.cli import app
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"

@@ -8,12 +8,12 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from dvatool.absorber import Absorber, equal_peak_design, rolling_receptance_with
 from dvatool.config import ConfigError, parse_config
-from dvatool.design import build_model
-from dvatool.peaks import find_peak
-from dvatool.receptance import assembled_receptance
-from dvatool.wheelset import TWO_PI
+from dvatool.design.absorber import Absorber, equal_peak_design, rolling_receptance_with
+from dvatool.design.run import build_model
+from dvatool.model.peaks import find_peak
+from dvatool.model.receptance import assembled_receptance
+from dvatool.model.wheelset import TWO_PI
 from tests.conftest import single_mode
 
 positive = st.floats(1e-3, 1e3, allow_nan=False, allow_infinity=False)

@@ -111,7 +111,7 @@ def test_undamped_wave_track_is_rejected(tmp_path):
 
 
 def test_creep_law_of_needs_only_operation():
-    from dvatool.corrugation.analysis import creep_law_of
+    from dvatool.corrugation.run import creep_law_of
 
     doc = read_toml(CONFIG)
     for key in ("track", "vehicle", "wear"):
@@ -127,13 +127,13 @@ def test_schema_creep_laws_match_the_physics():
     import typing
 
     from dvatool.config import CreepLawName
-    from dvatool.corrugation.creep import CREEP_LAWS
+    from dvatool.wheelrail.creep import CREEP_LAWS
 
     assert typing.get_args(CreepLawName) == CREEP_LAWS
 
 
 def test_contact_given_directly():
-    from dvatool.corrugation.analysis import build_corrugation
+    from dvatool.corrugation.run import build_corrugation
 
     doc = read_toml(CONFIG)
     doc["contact"] = {"stiffness": 1.0e9, "half_width": 5e-3, "rolling_semi_axis": 6e-3}

@@ -97,7 +97,7 @@ def test_scalar_limit_covers_every_figure_of_its_kind_and_max_sense():
 
 
 def test_design_figures_from_the_bench():
-    from dvatool.design import run_design
+    from dvatool.design.run import run_design
 
     result = run_design(parse_config(bench(), "f"))
     figures = figures_of("design", result)

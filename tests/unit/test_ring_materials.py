@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from pydantic import ValidationError
 
 from dvatool.config import ConfigError, load_materials_file
-from dvatool.materials import material_library, shipped_library
+from dvatool.materials.models import material_library, shipped_library
 
 LIBRARY = shipped_library()
 ELASTOMERS = [n for n, m in LIBRARY.materials.items() if m.kind == "elastomer"]

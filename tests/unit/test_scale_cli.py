@@ -11,9 +11,9 @@ from typer.testing import CliRunner
 
 from dvatool.cli import app
 from dvatool.config import load_config, parse_config
-from dvatool.design import run_design
-from dvatool.results import DesignReport
-from dvatool.scaling import numeric_leaves
+from dvatool.design.report import DesignReport
+from dvatool.design.run import run_design
+from dvatool.scaling.rules import numeric_leaves
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 METRO = CONFIGS / "metro_wheelset.toml"
@@ -160,7 +160,7 @@ def test_bad_json(tmp_path):
 
 def test_receptance_csv_scaled(tmp_path):
     report = DesignReport(run_design(load_config(BENCH)))
-    from dvatool.render import tables_to_csv
+    from dvatool.io.render import tables_to_csv
 
     src = tmp_path / "receptance.csv"
     src.write_text(tables_to_csv([report.receptance_table(points=20)]))

@@ -2,7 +2,7 @@
 
 The schema is walked generically (every field of every nested section, array and free-keyed
 table of :class:`dvatool.config.Config`), so a numeric key added to the schema later without a
-line in ``dvatool.scaling.SCALING_TABLE`` fails here instead of being left unscaled.
+line in ``dvatool.scaling.rules.SCALING_TABLE`` fails here instead of being left unscaled.
 """
 
 from __future__ import annotations
@@ -16,11 +16,11 @@ from typing import Annotated, Any, Literal
 import pytest
 from pydantic import BaseModel
 
-from dvatool import scaling
 from dvatool.config import Config, load_config, parse_config
-from dvatool.design import build_model, run_design
-from dvatool.results import DesignReport, ModesReport
-from dvatool.scaling import ANY, ITEM, TABLE, numeric_leaves, pattern_segments, pattern_text
+from dvatool.design.report import DesignReport, ModesReport
+from dvatool.design.run import build_model, run_design
+from dvatool.scaling import rules as scaling
+from dvatool.scaling.rules import ANY, ITEM, TABLE, numeric_leaves, pattern_segments, pattern_text
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
@@ -107,7 +107,7 @@ def test_every_numeric_schema_key_has_an_exponent():
     missing = sorted(SCHEMA_KEYS - TOML_KEYS)
     assert not missing, (
         f"numeric config keys without a scaling exponent: {missing}; add one line each to "
-        "dvatool.scaling.SCALING_TABLE (physics.md §5 gives the dimensions)"
+        "dvatool.scaling.rules.SCALING_TABLE (physics.md §5 gives the dimensions)"
     )
 
 

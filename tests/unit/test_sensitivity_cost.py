@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from dvatool import fastpeak as fp
-from dvatool import sensitivity as se
-from dvatool.design import run_design
+from dvatool.design.run import run_design
+from dvatool.model import fastpeak as fp
+from dvatool.sensitivity import study as se
 
 
 def test_few_evaluations_per_design(bench_config, monkeypatch):

@@ -11,8 +11,8 @@ import pytest
 from typer.testing import CliRunner
 
 from dvatool.cli import app
-from dvatool.simulate import SineSweep, creep_table
-from dvatool.simulate_run import loop_area
+from dvatool.simulate.model import SineSweep, creep_table
+from dvatool.simulate.run import loop_area
 
 RIG = Path(__file__).parents[2] / "configs" / "ltn_inrets_rig.toml"
 
@@ -130,8 +130,8 @@ def test_loop_area_of_an_ellipse():
 
 
 def test_creep_table_reproduces_the_law():
-    from dvatool.corrugation.creep import CreepLaw
-    from dvatool.simulate import creep_function
+    from dvatool.simulate.model import creep_function
+    from dvatool.wheelrail.creep import CreepLaw
 
     law = creep_function(
         CreepLaw("polach", creep_coefficient=4.6e5, reference_load=3125.0, friction=0.3)

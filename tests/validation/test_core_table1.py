@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dvatool.absorber import Absorber, equal_peak_design, equal_peak_tuning, mode_attenuation
-from dvatool.design import run_design
+from dvatool.design.absorber import Absorber, equal_peak_design, equal_peak_tuning, mode_attenuation
+from dvatool.design.run import run_design
 from tests.conftest import single_mode
 
 

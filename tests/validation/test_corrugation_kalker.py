@@ -9,7 +9,7 @@ printed 3 significant figures are returned exactly at its nodes (1e-12).
 import numpy as np
 import pytest
 
-from dvatool.corrugation.creep import kalker_c11
+from dvatool.wheelrail.creep import kalker_c11
 
 
 @pytest.mark.parametrize(

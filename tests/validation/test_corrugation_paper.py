@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from dvatool.config import load_config
-from dvatool.corrugation.analysis import run_corrugation
-from dvatool.peaks import band_edges
+from dvatool.corrugation.run import run_corrugation
+from dvatool.model.peaks import band_edges
 
 CONFIG = "configs/metro_curve.toml"
 

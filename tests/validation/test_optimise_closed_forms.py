@@ -7,17 +7,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dvatool.absorber import (
+from dvatool.config import load_config
+from dvatool.design.absorber import (
     Absorber,
     equal_peak_design,
     mode_attenuation,
     rolling_receptance_with,
 )
-from dvatool.config import load_config
-from dvatool.design import build_model, design_absorbers
-from dvatool.optimise import Goal, loss_factor_design, optimise_absorber
-from dvatool.peaks import find_peak
-from dvatool.wheelset import TWO_PI, modal_model
+from dvatool.design.optimise import Goal, loss_factor_design, optimise_absorber
+from dvatool.design.run import build_model, design_absorbers
+from dvatool.model.peaks import find_peak
+from dvatool.model.wheelset import TWO_PI, modal_model
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 F1 = 100.0  # Hz, host of the closed-form tests

@@ -13,9 +13,9 @@ from pathlib import Path
 import pytest
 
 from dvatool.config import parse_config, read_toml
-from dvatool.materials import material_library, shipped_library
-from dvatool.ring import RingConstraints, size_ring
-from dvatool.ringdesign import run_rings
+from dvatool.materials.models import material_library, shipped_library
+from dvatool.ring.mounted import RingConstraints, size_ring
+from dvatool.ring.run import run_rings
 
 ROOT = Path(__file__).resolve().parents[2]
 BENCH = ROOT / "configs" / "ltn_inrets_bench.toml"

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from dvatool import sensitivity as se
-from dvatool.design import run_design
+from dvatool.design.run import run_design
+from dvatool.sensitivity import study as se
 
 
 def test_fig8_attenuation_at_resonance_stays_above_15_db(bench_config):

@@ -4,7 +4,7 @@ Source: issue 9, point 4 ("with a small shaker force and creep far from saturati
 simulated steady-state response at a dwell frequency matches the linear frequency-domain
 receptance model of the core issue to 2 %"). The linear model closes the linearised creep law
 (alpha, beta at the operating point) around the core's coupled rotational receptance
-(dvatool.receptance.coupled_receptance, Woodbury form, physics.md §2).
+(dvatool.model.receptance.coupled_receptance, Woodbury form, physics.md §2).
 """
 
 from __future__ import annotations
@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 from dvatool.config import load_config
-from dvatool.simulate import (
+from dvatool.model.wheelset import TWO_PI
+from dvatool.simulate.model import (
     Contact,
     Dwell,
     assemble_rig,
@@ -23,8 +24,7 @@ from dvatool.simulate import (
     prepare,
     rolling_radii,
 )
-from dvatool.simulate_run import rig_setup
-from dvatool.wheelset import TWO_PI
+from dvatool.simulate.run import rig_setup
 
 RIG = Path(__file__).parents[2] / "configs" / "ltn_inrets_rig.toml"
 

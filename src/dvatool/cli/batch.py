@@ -10,7 +10,7 @@ from typing import Annotated, Any, NoReturn
 import typer
 
 from dvatool.cli.common import _escape, fail_input, info, stderr, stdout_console, warn
-from dvatool.render import OutputFormat
+from dvatool.io.render import OutputFormat
 
 
 def _cpu_count() -> int:
@@ -76,7 +76,13 @@ def batch(
     input, numerical problem, timeout), else 1 if any criterion failed, else 0; 130 when
     interrupted (Ctrl-C), after writing the summaries of what ran.
     """
-    from dvatool.batch import EXIT_INTERRUPTED, BatchOptions, make_jobs, run_batch, write_summaries
+    from dvatool.batch.run import (
+        EXIT_INTERRUPTED,
+        BatchOptions,
+        make_jobs,
+        run_batch,
+        write_summaries,
+    )
 
     if out is not None and out.exists() and not out.is_dir():
         fail_input([f"--out {out}: exists and is not a folder"])
@@ -149,7 +155,7 @@ def _executor(scheduler: str | None, jobs: int | None, n: int) -> tuple[Any, Any
     workers = _workers(jobs, n)
     if workers == 1:
         return None, None  # run here: no process start, same run_config
-    from dvatool.batch import process_pool
+    from dvatool.batch.run import process_pool
 
     return process_pool(workers), None
 
@@ -221,8 +227,8 @@ class _progress:
 
 
 def _emit(result: Any, fmt: OutputFormat) -> None:
-    from dvatool.batch import summary_csv, summary_json, summary_table
-    from dvatool.render import print_tables
+    from dvatool.batch.run import summary_csv, summary_json, summary_table
+    from dvatool.io.render import print_tables
 
     if fmt is OutputFormat.json:
         sys.stdout.write(summary_json(result))

@@ -11,7 +11,7 @@ import typer
 from rich.console import Console
 
 from dvatool.config import Config, ConfigError, load_config
-from dvatool.render import OutputFormat, atomic_write_text, emit, tables_to_csv, to_json
+from dvatool.io.render import OutputFormat, atomic_write_text, emit, tables_to_csv, to_json
 
 EXIT_OK = 0
 EXIT_CRITERIA = 1
@@ -65,7 +65,7 @@ def guarded(func: Callable[[], Any], file: str) -> Any:
     except ConfigError as exc:
         fail_input(exc.lines())
     except (ArithmeticError, np.linalg.LinAlgError) as exc:
-        from dvatool.design import numerical_problem
+        from dvatool.design.run import numerical_problem
 
         fail_input([f"{file}: {numerical_problem(exc)}"])
 

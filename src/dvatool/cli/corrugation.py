@@ -9,7 +9,7 @@ import typer
 
 from dvatool.cli.common import fail_input, guarded, info, load_or_exit, output, warn
 from dvatool.cli.design import ConfigPath, FormatOption, OutOption, PlotFormat
-from dvatool.render import OutputFormat
+from dvatool.io.render import OutputFormat
 
 DEFAULT_FREQUENCY = "10:300:2901"
 DEFAULT_INERTIA_RATIO = "0:0.05:11"
@@ -77,8 +77,8 @@ def corrugation(
     f = np.linspace(*grids["--frequency"])
     ratios = np.linspace(*grids["--inertia-ratio"])
 
-    from dvatool.corrugation.analysis import run_corrugation
     from dvatool.corrugation.report import CorrugationReport
+    from dvatool.corrugation.run import run_corrugation
 
     config = load_or_exit(file)
     result = guarded(
@@ -95,14 +95,14 @@ def corrugation(
 
 def _write_outputs(out: Path, report, fmt: str) -> None:
     from dvatool.cli.common import write_result_files
-    from dvatool.plots import save_figure
-    from dvatool.plots_corrugation import (
+    from dvatool.corrugation.plots import (
         plot_contact_force,
         plot_grinding,
         plot_growth,
         plot_track_receptance,
     )
-    from dvatool.render import atomic_write_text, tables_to_csv
+    from dvatool.io.plotting import save_figure
+    from dvatool.io.render import atomic_write_text, tables_to_csv
 
     # build every figure before writing anything, so a failure leaves no half-written folder
     figures = {

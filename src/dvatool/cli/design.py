@@ -16,7 +16,7 @@ from dvatool.cli.common import (
     warn,
     write_result_files,
 )
-from dvatool.render import OutputFormat, atomic_write_text, tables_to_csv
+from dvatool.io.render import OutputFormat, atomic_write_text, tables_to_csv
 
 
 class PlotFormat(StrEnum):
@@ -49,8 +49,8 @@ def design(
     the rolling-direction receptance without/with absorbers, attenuation in dB). Exit code 1
     when a [criteria] limit fails (which one and by how much on stderr), 2 on bad input.
     """
-    from dvatool.design import run_design
-    from dvatool.results import DesignReport
+    from dvatool.design.report import DesignReport
+    from dvatool.design.run import run_design
 
     config = load_or_exit(file)
     result = guarded(lambda: run_design(config, str(file)), str(file))
@@ -62,13 +62,13 @@ def design(
         table = report.receptance_table()
         atomic_write_text(out / "receptance.csv", tables_to_csv([table]))
         written.append(out / "receptance.csv")
-        from dvatool.plots import plot_receptance, save_figure
+        from dvatool.io.plotting import plot_receptance, save_figure
 
         plot_path = out / f"receptance.{plot_format.value}"
         save_figure(plot_receptance(result), str(plot_path), fmt=plot_format.value)
         written.append(plot_path)
         if any("converged" in a.extra for a in result.absorbers):
-            from dvatool.plots_optimise import plot_optimisation
+            from dvatool.design.plots_optimisation import plot_optimisation
 
             opt_path = out / f"optimisation.{plot_format.value}"
             save_figure(plot_optimisation(result), str(opt_path), fmt=plot_format.value)
@@ -91,8 +91,8 @@ def modes(
 ) -> None:
     """Print the torsion modes of FILE: frequency, damping, modal inertia, shape and effective
     inertia at each station."""
-    from dvatool.design import build_model
-    from dvatool.results import ModesReport
+    from dvatool.design.report import ModesReport
+    from dvatool.design.run import build_model
 
     config = load_or_exit(file)
     model = guarded(lambda: build_model(config), str(file))

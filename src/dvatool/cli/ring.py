@@ -9,7 +9,7 @@ import typer
 
 from dvatool.cli.common import guarded, info, load_or_exit, output, warn, write_result_files
 from dvatool.cli.design import ConfigPath, FormatOption, OutOption, PlotFormat
-from dvatool.render import OutputFormat
+from dvatool.io.render import OutputFormat
 
 MaterialsOption = Annotated[
     list[Path] | None,
@@ -23,7 +23,7 @@ MaterialsOption = Annotated[
 
 
 def _library(config, files: list[Path], file: str):
-    from dvatool.materials import material_library
+    from dvatool.materials.models import material_library
 
     library = guarded(lambda: material_library(config, files), file)
     for name in library.overridden:
@@ -48,8 +48,8 @@ def ring(
     the temperature range. --out DIR writes ring.json, one CSV per table,
     ring_section_<absorber>.png and attenuation_temperature.png.
     """
-    from dvatool.results_ring import RingReport
-    from dvatool.ringdesign import run_rings
+    from dvatool.ring.report import RingReport
+    from dvatool.ring.run import run_rings
 
     config = load_or_exit(file)
     library = _library(config, list(materials or []), str(file))
@@ -58,8 +58,8 @@ def ring(
         warn(f"{file}: {w}")
     report = RingReport(result)
     if out is not None:
-        from dvatool.plots import save_figure
-        from dvatool.plots_ring import plot_attenuation_vs_temperature, plot_ring_section
+        from dvatool.io.plotting import save_figure
+        from dvatool.ring.plots import plot_attenuation_vs_temperature, plot_ring_section
 
         figures = [
             (f"ring_section_{d.absorber.name}", plot_ring_section(d)) for d in result.designs
@@ -95,7 +95,7 @@ def materials(
     format: FormatOption = OutputFormat.table,
 ) -> None:
     """List the materials library (shipped, --materials files, FILE's [materials])."""
-    from dvatool.results_ring import MaterialsReport
+    from dvatool.ring.report import MaterialsReport
 
     config = load_or_exit(file) if file is not None else None
     library = _library(config, list(materials or []), str(file or "materials"))

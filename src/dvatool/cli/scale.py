@@ -11,7 +11,7 @@ import typer
 
 from dvatool.cli.common import fail_input, info, output
 from dvatool.config import ConfigError, Problem, read_toml, show_value, toml_text
-from dvatool.render import OutputFormat, atomic_write_text, to_json
+from dvatool.io.render import OutputFormat, atomic_write_text, to_json
 
 KINDS = {".toml": "input", ".json": "results", ".csv": "receptance"}
 
@@ -51,7 +51,7 @@ def _read_text(path: Path) -> str:
 
 def scaled_text(file: Path, factor: float) -> tuple[str, str]:
     """The scaled file's text and what was scaled (for the message). Raises ConfigError."""
-    from dvatool.scaling import (
+    from dvatool.scaling.rules import (
         TABLE,
         numeric_leaves,
         provenance_text,
@@ -142,7 +142,7 @@ def scale(
     """
     e = parse_factor(factor) if factor is not None else None
     if explain:
-        from dvatool.scaling import ScalingReport
+        from dvatool.scaling.rules import ScalingReport
 
         if file is not None:
             fail_input(["--explain prints the whole table and takes no FILE"])

@@ -12,7 +12,7 @@ import typer
 
 from dvatool.cli.common import fail_input, guarded, info, load_or_exit, output, stderr, warn
 from dvatool.cli.design import ConfigPath, FormatOption, OutOption, PlotFormat
-from dvatool.render import OutputFormat
+from dvatool.io.render import OutputFormat
 
 DEFAULT_RANGES = {True: (0.5, 1.5), False: (-20.0, 50.0)}  # relative factors / absolute (degC)
 
@@ -150,8 +150,8 @@ def sensitivity(
     """
     import numpy as np
 
-    from dvatool import sensitivity as se
-    from dvatool.design import run_design
+    from dvatool.design.run import run_design
+    from dvatool.sensitivity import study as se
 
     config = load_or_exit(file)
     name = str(file)
@@ -230,7 +230,7 @@ def sensitivity(
             f"{sw.metrics.peak_attenuation_db.size} designs in {sw.seconds:.2f} s "
             f"({workers} worker{'s' if workers > 1 else ''})"
         )
-        from dvatool.results_sensitivity import SweepReport
+        from dvatool.sensitivity.report import SweepReport
 
         report = SweepReport(sw, console=format is OutputFormat.table)
         if out is not None:
@@ -258,7 +258,7 @@ def sensitivity(
         f"{mc.samples} designs in {mc.seconds:.2f} s ({mc.samples / mc.seconds:,.0f} designs/s, "
         f"{workers} worker{'s' if workers > 1 else ''})"
     )
-    from dvatool.results_sensitivity import MonteCarloReport
+    from dvatool.sensitivity.report import MonteCarloReport
 
     if out is not None:
         _write(out, MonteCarloReport(mc), mc, plot_format, "histogram")
@@ -272,8 +272,8 @@ def sensitivity(
 def _write(out: Path, report, result, plot_format: PlotFormat, kind: str) -> None:
     """sensitivity.json, one CSV per table and the plot, each written atomically."""
     from dvatool.cli.common import write_result_files
-    from dvatool.plots import save_figure
-    from dvatool.plots_sensitivity import plot_histogram, plot_map, plot_sweep
+    from dvatool.io.plotting import save_figure
+    from dvatool.sensitivity.plots import plot_histogram, plot_map, plot_sweep
 
     written = write_result_files(out, report, "sensitivity")
     plot = {"sweep": plot_sweep, "map": plot_map, "histogram": plot_histogram}[kind]

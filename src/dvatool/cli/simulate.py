@@ -11,7 +11,7 @@ from typing import Annotated
 import typer
 
 from dvatool.cli.common import guarded, info, load_or_exit, output, stderr, warn
-from dvatool.render import (
+from dvatool.io.render import (
     OutputFormat,
     atomic_write_bytes,
     atomic_write_text,
@@ -62,8 +62,8 @@ def simulate(
     frequency at which the creepage peaks. --out DIR writes simulate.json, CSV tables, the time
     histories (npz or csv, docs/simulate.md) and the Figure 15 analogues (PNG).
     """
-    from dvatool.simulate_kernel import HAVE_NUMBA
-    from dvatool.simulate_run import SimulateReport, rig_setup, run_cases
+    from dvatool.simulate.kernel import HAVE_NUMBA
+    from dvatool.simulate.run import SimulateReport, rig_setup, run_cases
 
     config = load_or_exit(file)
     setup = guarded(lambda: rig_setup(config, str(file)), str(file))
@@ -106,13 +106,13 @@ def simulate(
 
 
 def write_outputs(out: Path, report, history: HistoryFormat) -> list[Path]:
-    from dvatool.plots import save_figure
-    from dvatool.plots_simulate import (
+    from dvatool.io.plotting import save_figure
+    from dvatool.simulate.plots import (
         plot_creepage_spectrogram,
         plot_phase_plane,
         plot_velocity_spectrum,
     )
-    from dvatool.simulate_run import first_torsion_frequency, history_csv, history_npz
+    from dvatool.simulate.run import first_torsion_frequency, history_csv, history_npz
 
     written = [out / "simulate.json"]
     atomic_write_text(written[0], to_json(report.payload()))

@@ -7,8 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from dvatool.corrugation.analysis import CorrugationResult, GrowthSpectrum
-from dvatool.render import Column, Table
+from dvatool.corrugation.run import CorrugationResult, GrowthSpectrum
+from dvatool.io.render import Column, Table
 
 SUMMARY_COLUMNS = [
     Column("case", "case", "s"),

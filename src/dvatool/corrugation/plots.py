@@ -1,0 +1,188 @@
+"""Figures of ``dvatool corrugation``: analogues of seed Figures 1, 2, 10 and 11.
+
+matplotlib is imported lazily (through :mod:`dvatool.io.plotting`); each function returns a Figure.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from dvatool.corrugation.growth import DAYS_PER_MONTH, amplitude_after
+from dvatool.io.plotting import _plain_log_ticks, _pyplot, db
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from dvatool.corrugation.run import CorrugationResult
+
+TWO_PI = 2.0 * np.pi
+WIDE_BAND_HZ = (10.0, 2000.0)  # Figures 1 and 2: track, P2, sleeper and contact resonances
+
+
+def _wide_grid(points: int = 1500) -> np.ndarray:
+    return np.geomspace(*WIDE_BAND_HZ, points)
+
+
+def track_with_wheel(result: CorrugationResult, omega: np.ndarray, position: float | None = None):
+    """Rail receptance alone and with the unsprung mass laid on it through the contact spring.
+
+    ``R' = R_r / (1 + Z_w R_r)``, ``Z_w = 1 / (R_zz^wheel + 1/k_c)``. [m/N]
+    """
+    m = result.model
+    r_rail = m.rail_vertical(omega, position=position)
+    z_wheel = 1.0 / (m.wheel_vertical(omega) + 1.0 / m.contact.stiffness)
+    return r_rail, r_rail / (1.0 + z_wheel * r_rail)
+
+
+def plot_track_receptance(result: CorrugationResult) -> Figure:
+    """Seed Figure 1: track vertical receptance without and with the unsprung mass."""
+    plt = _pyplot()
+    f = _wide_grid()
+    w = TWO_PI * f
+    m = result.model
+    fig, ax = plt.subplots(figsize=(8.0, 4.6), layout="constrained")
+    r0, r1 = track_with_wheel(result, w)
+    where = ""
+    if m.track_model == "discrete":
+        where = " above a sleeper" if m.position == 0.0 else " at mid-span"
+        other = 0.5 if m.position == 0.0 else 0.0
+        o0, _ = track_with_wheel(result, w, position=other)
+        label = "track alone, at mid-span" if other == 0.5 else "track alone, above a sleeper"
+        ax.semilogx(f, db(o0), "-", color="0.6", lw=0.9, label=label)
+    ax.semilogx(f, db(r0), "-", color="k", lw=1.4, label=f"(a) track alone{where}")
+    ax.semilogx(f, db(r1), ":", color="tab:red", lw=1.6, label="(b) with unsprung mass")
+    _plain_log_ticks(ax)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("|R_zz^rail| [dB re 1 m/N]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="lower left", fontsize=8)
+    ax.set_title(
+        f"Track vertical receptance ({m.track_model} support; unsprung mass "
+        f"{m.unsprung_mass:g} kg)",
+        fontsize=10,
+    )
+    return fig
+
+
+def plot_contact_force(result: CorrugationResult) -> Figure:
+    """Seed Figure 2: normalised contact force N/(k_c z) and relative displacement u_z/z."""
+    plt = _pyplot()
+    f = _wide_grid()
+    w = TWO_PI * f
+    m = result.model
+    kc = m.contact.stiffness
+    r_zz = m.vertical(w)
+    force = 1.0 / (kc * (r_zz + 1.0 / kc))  # ΔN/(k_c Δz) = Δd/Δz, seed Eqs. 3-6
+    relative = 1.0 - force  # Δu_z/Δz (Eq. 4)
+    fig, ax = plt.subplots(figsize=(8.0, 4.6), layout="constrained")
+    ax.loglog(f, np.abs(force), "-", color="k", lw=1.4, label="contact force |ΔN/(k_c Δz)|")
+    ax.loglog(
+        f, np.abs(relative), "--", color="tab:blue", lw=1.2, label="relative displacement |Δu_z/Δz|"
+    )
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("ratio [-]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="lower left", fontsize=8)
+    ax.set_title(
+        "Vertical contact force and wheel-rail displacement per unit roughness", fontsize=10
+    )
+    return fig
+
+
+def plot_growth(result: CorrugationResult) -> Figure:
+    """Seed Figure 10: (a) wheelset longitudinal receptance, (b) growth coefficient Re G,
+    without and with absorbers, wavelength on a second axis."""
+    plt = _pyplot()
+    f = result.frequency_hz
+    w = TWO_PI * f
+    m = result.model
+    absorbers = list(m.design.absorbers)  # type: ignore[attr-defined]
+    v = m.operating_point.speed
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8.5, 7.5), sharex=True, layout="constrained")
+    ax1.plot(
+        f, db(m.wheel_longitudinal(w, [])), ":", color="0.25", lw=1.4, label="without absorber"
+    )
+    ax1.plot(
+        f,
+        db(m.wheel_longitudinal(w, absorbers)),
+        "-",
+        color="tab:red",
+        lw=1.2,
+        label="with absorber",
+    )
+    ax1.set_ylabel("|r² H_ww| [dB re 1 m/N]")
+    ax1.set_title("(a) wheelset receptance in the longitudinal (rolling) direction", fontsize=10)
+    ax1.legend(loc="upper right", fontsize=8)
+    for label, s, style, color in (
+        ("without absorber", result.without, ":", "0.25"),
+        ("with absorber", result.with_absorbers, "-", "tab:red"),
+    ):
+        ax2.plot(f, s.growth, style, color=color, lw=1.4, label=label)
+        if np.any(s.flags):
+            ax2.plot(
+                f[s.flags],
+                np.zeros(np.count_nonzero(s.flags)),
+                "x",
+                color=color,
+                ms=4,
+                label=f"{label}: roll-slip (linear model invalid)",
+            )
+        if np.isfinite(s.peak_growth):
+            ax2.plot([s.peak_frequency_hz], [s.peak_growth], "o", color=color, ms=4)
+    ax2.axhline(0.0, color="0.5", lw=0.8)
+    ax2.set_xlabel("frequency [Hz]")
+    ax2.set_ylabel("Re G [1/wheel passage]")
+    ax2.set_title("(b) corrugation growth coefficient (seed Eq. 16)", fontsize=10)
+    ax2.legend(loc="upper right", fontsize=8)
+    top = ax1.twiny()
+    top.set_xlim(ax1.get_xlim())
+    lo, hi = ax1.get_xlim()
+    nice = np.array([0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0, 2.0, 5.0])
+    ticks: list[float] = []
+    for t in nice:  # from short to long wavelengths = high to low frequency
+        x = v / t
+        if max(lo, 1e-9) < x < hi and (not ticks or v / ticks[-1] - x > 0.05 * (hi - lo)):
+            ticks.append(float(t))
+    top.set_xticks([v / t for t in ticks], [f"{t:g}" for t in ticks])
+    top.set_xlabel(f"wavelength [m] (V = {v:g} m/s)")
+    for ax in (ax1, ax2):
+        ax.grid(True, alpha=0.3)
+    return fig
+
+
+def plot_grinding(result: CorrugationResult, *, curves: int = 6) -> Figure:
+    """Seed Figure 11: (a) amplitude vs time for several inertia ratios, (b) months between
+    grindings vs inertia ratio."""
+    plt = _pyplot()
+    m = result.model
+    lam = result.inertia_ratios
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11.0, 4.6), layout="constrained")
+    finite = np.isfinite(result.sweep_months)
+    horizon = 1.5 * float(np.nanmax(result.sweep_months[finite])) if np.any(finite) else 12.0
+    t = np.linspace(0.0, horizon, 400)
+    passages = t * m.axles_per_day * DAYS_PER_MONTH
+    pick = np.unique(np.linspace(0, lam.size - 1, min(curves, lam.size)).round().astype(int))
+    cmap = plt.get_cmap("viridis")
+    for i, k in enumerate(pick):
+        g = result.sweep_peak_growth[k]
+        if not np.isfinite(g):
+            continue
+        amp = amplitude_after(g, passages, initial_amplitude=m.initial_amplitude)
+        ax1.semilogy(t, 2e3 * amp, color=cmap(i / max(len(pick) - 1, 1)), label=f"λ = {lam[k]:.3g}")
+    ax1.axhline(
+        2e3 * m.grinding_amplitude, color="tab:red", ls="--", lw=1.0, label="grinding limit"
+    )
+    ax1.set_ylim(2e3 * m.initial_amplitude * 0.8, 2e3 * m.grinding_amplitude * 3.0)
+    ax1.set_xlabel("time since grinding [months]")
+    ax1.set_ylabel("corrugation depth, peak to peak [mm]")
+    ax1.set_title("(a) growth of the fastest wavelength", fontsize=10)
+    ax1.legend(fontsize=8)
+    ax2.plot(lam, result.sweep_months, "o-", color="k", ms=4)
+    ax2.set_xlabel("inertia ratio λ [-]")
+    ax2.set_ylabel("months between grindings")
+    ax2.set_title("(b) grinding interval vs absorber inertia", fontsize=10)
+    for ax in (ax1, ax2):
+        ax.grid(True, which="both", alpha=0.3)
+    return fig

@@ -1,0 +1,499 @@
+"""From a validated config to the growth model and its results (``dvatool corrugation``).
+
+Wires :class:`~dvatool.config.Config` sections ``[operation] [contact] [creep] [vehicle]
+[track] [wear]`` and the wheelset (through :func:`dvatool.design.run.run_design`) to the physics of
+:mod:`~dvatool.corrugation.track`, :mod:`~dvatool.wheelrail.contact`,
+:mod:`~dvatool.wheelrail.creep` and :mod:`~dvatool.corrugation.growth`. Model-dependent
+input problems become :class:`~dvatool.config.ConfigError` problems.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dvatool.config import Config, ConfigError, Problem
+from dvatool.corrugation.growth import (
+    ROLL_SLIP_MARGIN,
+    OperatingPoint,
+    growth_coefficient,
+    months_between_grindings,
+    roll_slip_flags,
+)
+from dvatool.corrugation.track import (
+    Rail,
+    Support,
+    rail_longitudinal_receptance,
+    rail_section,
+    rail_vertical_receptance,
+    wheel_vertical_receptance,
+)
+from dvatool.wheelrail.contact import HertzContact, hertz_contact
+from dvatool.wheelrail.creep import (
+    CreepForce,
+    CreepLaw,
+    creep_coefficient,
+    creep_law_from_spec,
+    kalker_c11,
+)
+
+TWO_PI = 2.0 * np.pi
+DEFAULT_FREQUENCY = (10.0, 300.0, 2901)  # Hz: LO, HI, N (0.1 Hz steps)
+REQUIRED_SECTIONS = ("operation", "vehicle", "track", "wear")
+
+
+def corrugation_problems(config: Config) -> list[Problem]:
+    """Cross-key rules of the corrugation sections (all collected)."""
+    out: list[Problem] = []
+    for name in REQUIRED_SECTIONS:
+        if getattr(config, name) is None:
+            out.append(Problem(name, f"missing section [{name}] (needed by dvatool corrugation)"))
+    contact = config.contact
+    if contact is not None:
+        if not 0.0 <= contact.poisson_ratio < 0.5:
+            out.append(
+                Problem(
+                    "contact.poisson_ratio",
+                    f"must be in [0, 0.5) (got {contact.poisson_ratio!r})",
+                )
+            )
+        direct = [contact.stiffness, contact.half_width, contact.rolling_semi_axis]
+        if any(v is not None for v in direct) and any(v is None for v in direct):
+            missing = [
+                k
+                for k, v in zip(
+                    ("stiffness", "half_width", "rolling_semi_axis"), direct, strict=True
+                )
+                if v is None
+            ]
+            out.append(
+                Problem(
+                    "contact",
+                    "a contact given directly needs stiffness, half_width and rolling_semi_axis "
+                    f"(missing {', '.join(missing)})",
+                )
+            )
+        if all(v is None for v in direct) and contact.rail_crown_radius is None:
+            out.append(Problem("contact.rail_crown_radius", "missing (Hertz needs it)"))
+    track = config.track
+    waves = track is not None and (track.model == "discrete" or track.beam == "timoshenko")
+    if waves and track.pad_loss_factor == 0.0 and track.ballast_loss_factor == 0.0:
+        out.append(
+            Problem(
+                "track.pad_loss_factor",
+                f"the {track.model} {track.beam} track model needs some support damping "
+                "(pad or ballast loss factor > 0) to tell decaying from growing waves (got 0)",
+            )
+        )
+    if track is not None and track.rail is None:
+        need = ["rail_mass", "bending_stiffness", "axial_stiffness"]
+        if track.beam == "timoshenko":
+            need += ["shear_stiffness", "rotary_inertia"]
+        for key in need:
+            if getattr(track, key) is None:
+                out.append(Problem(f"track.{key}", "missing (no named rail given)"))
+    return out
+
+
+def rail_of(config: Config) -> Rail:
+    t = config.track
+    assert t is not None
+    timoshenko = t.beam == "timoshenko"
+    base = (
+        rail_section(t.rail, timoshenko=timoshenko)
+        if t.rail is not None
+        else Rail(mass=1.0, bending_stiffness=1.0, axial_stiffness=1.0)
+    )
+    return Rail(
+        mass=t.rail_mass or base.mass,
+        bending_stiffness=t.bending_stiffness or base.bending_stiffness,
+        axial_stiffness=t.axial_stiffness or base.axial_stiffness,
+        shear_stiffness=(t.shear_stiffness or base.shear_stiffness) if timoshenko else None,
+        rotary_inertia=(t.rotary_inertia if t.rotary_inertia is not None else base.rotary_inertia)
+        if timoshenko
+        else 0.0,
+    )
+
+
+def support_of(config: Config) -> Support:
+    t = config.track
+    assert t is not None
+    return Support(
+        pad_stiffness=t.pad_stiffness,
+        pad_loss_factor=t.pad_loss_factor,
+        sleeper_mass=t.sleeper_mass,
+        ballast_stiffness=t.ballast_stiffness,
+        ballast_loss_factor=t.ballast_loss_factor,
+        spacing=t.sleeper_spacing,
+        longitudinal_pad_stiffness=t.longitudinal_pad_stiffness,
+        longitudinal_pad_loss_factor=t.longitudinal_pad_loss_factor,
+    )
+
+
+def contact_of(config: Config) -> HertzContact:
+    """Hertz at the static wheel load (or the contact as given)."""
+    from dvatool.config import ContactSpec
+
+    c = config.contact or ContactSpec()
+    op = config.operation
+    assert op is not None
+    load = op.wheel_load
+    if c.stiffness is not None:
+        delta = 1.5 * load / c.stiffness
+        return HertzContact(
+            normal_force=load,
+            semi_axis_rolling=float(c.rolling_semi_axis),
+            semi_axis_lateral=float(c.half_width),
+            approach=delta,
+            stiffness=c.stiffness,
+            hertz_constant=delta / load ** (2.0 / 3.0),
+            effective_modulus=c.youngs_modulus / (2.0 * (1.0 - c.poisson_ratio**2)),
+        )
+    return hertz_contact(
+        load,
+        wheel_radius=config.wheelset.rolling_radius,
+        rail_crown_radius=float(c.rail_crown_radius),
+        youngs_modulus=c.youngs_modulus,
+        poisson_ratio=c.poisson_ratio,
+        wheel_profile_radius=c.wheel_profile_radius,
+    )
+
+
+def creep_law_of(config: Config, file: str = "<config>") -> tuple[HertzContact, float, CreepLaw]:
+    """Hertz contact at ``operation.wheel_load``, Kalker's C11 and the ``[creep]`` law of a
+    config (needs ``[operation]``; ``[contact]`` and ``[creep]`` have defaults).
+
+    Returns (contact, C11, law) with ``law.creep_coefficient = G a b C11`` at the wheel load.
+    """
+    from dvatool.config import ContactSpec, CreepSpec
+
+    if config.operation is None:
+        raise ConfigError(file, [Problem("operation", "missing section [operation]")])
+    op = config.operation
+    contact_spec = config.contact or ContactSpec()
+    creep_spec = config.creep or CreepSpec()
+    try:
+        contact = contact_of(config)
+    except ValueError as exc:
+        raise ConfigError(file, [Problem("contact", str(exc))]) from None
+    poisson = contact_spec.poisson_ratio
+    if creep_spec.c11 is not None:
+        c11 = creep_spec.c11
+    else:
+        try:
+            c11 = float(kalker_c11(contact.ellipse_ratio, poisson))
+        except ValueError as exc:
+            raise ConfigError(
+                file, [Problem("contact", f"{exc}; give creep.c11 explicitly")]
+            ) from None
+    shear = contact_spec.youngs_modulus / (2.0 * (1.0 + poisson))
+    c0 = creep_coefficient(shear, contact.semi_axis_rolling, contact.semi_axis_lateral, c11)
+    law = creep_law_from_spec(
+        creep_spec, creep_coefficient=c0, reference_load=op.wheel_load, speed=op.speed
+    )
+    return contact, c11, law
+
+
+@dataclass(frozen=True)
+class CorrugationModel:
+    """The assembled growth model of one config: wheelset, track, contact, creep, wear."""
+
+    design: object  # dvatool.design.run.DesignResult
+    rail: Rail
+    support: Support
+    track_model: str
+    position: float  # fraction of the bay (discrete track)
+    contact: HertzContact
+    c11: float
+    creep_law: CreepLaw
+    creep_point: CreepForce
+    operating_point: OperatingPoint
+    unsprung_mass: float
+    primary_stiffness: float
+    primary_damping: float
+    initial_amplitude: float
+    grinding_amplitude: float
+    axles_per_day: float
+    warnings: list[str] = field(default_factory=list)
+
+    def rail_vertical(self, omega: np.ndarray, *, position: float | None = None) -> np.ndarray:
+        """R_zz^rail. [m/N]"""
+        return rail_vertical_receptance(
+            omega,
+            self.rail,
+            self.support,
+            model=self.track_model,
+            position=self.position if position is None else position,
+        )
+
+    def wheel_vertical(self, omega: np.ndarray) -> np.ndarray:
+        """R_zz^wheel. [m/N]"""
+        return wheel_vertical_receptance(
+            omega,
+            self.unsprung_mass,
+            primary_stiffness=self.primary_stiffness,
+            primary_damping=self.primary_damping,
+        )
+
+    def vertical(self, omega: np.ndarray) -> np.ndarray:
+        """R_zz = R_zz^wheel + R_zz^rail. [m/N]"""
+        return self.wheel_vertical(omega) + self.rail_vertical(omega)
+
+    def rail_longitudinal(self, omega: np.ndarray) -> np.ndarray:
+        """R_xx^rail. [m/N]"""
+        return rail_longitudinal_receptance(omega, self.rail, self.support)
+
+    def wheel_longitudinal(self, omega: np.ndarray, absorbers: list | None = None) -> np.ndarray:
+        """R_xx^wheel = r^2 H_ww with the given absorbers (None: none). [m/N]"""
+        from dvatool.design.absorber import rolling_receptance_with
+
+        d = self.design
+        return rolling_receptance_with(d.model, omega, d.station, list(absorbers or []))  # type: ignore[attr-defined]
+
+    def growth(
+        self,
+        omega: np.ndarray,
+        absorbers: list | None = None,
+        *,
+        vertical: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Complex G (Eq. 16) and the roll-slip flags at ``omega`` with ``absorbers``."""
+        r_zz = self.vertical(omega) if vertical is None else vertical
+        r_xx = self.wheel_longitudinal(omega, absorbers) + self.rail_longitudinal(omega)
+        g = growth_coefficient(omega, r_zz, r_xx, self.operating_point)
+        return g, roll_slip_flags(omega, r_xx, self.operating_point)
+
+    def months(self, growth_rate: np.ndarray) -> np.ndarray:
+        """Months between grindings at a peak growth rate Re G. [month]"""
+        return months_between_grindings(
+            growth_rate,
+            initial_amplitude=self.initial_amplitude,
+            grinding_amplitude=self.grinding_amplitude,
+            axles_per_day=self.axles_per_day,
+        )
+
+
+def build_corrugation(config: Config, file: str = "<config>") -> CorrugationModel:
+    """Validate the corrugation sections and assemble the model. Raises ConfigError."""
+    from dvatool.design.run import run_design
+
+    problems = corrugation_problems(config)
+    if problems:
+        raise ConfigError(file, problems)
+    design = run_design(config, file)
+    op, track, wear, vehicle = config.operation, config.track, config.wear, config.vehicle
+    assert op and track and wear and vehicle
+    contact, c11, law = creep_law_of(config, file)
+    point = law.evaluate(op.creepage, op.wheel_load)
+    operating = OperatingPoint(
+        speed=op.speed,
+        creepage=op.creepage,
+        creep_force=float(point.force),
+        alpha=float(point.alpha),
+        beta=float(point.beta),
+        contact_stiffness=contact.stiffness,
+        half_width=contact.semi_axis_lateral,
+        wear_coefficient=wear.coefficient,
+        rail_density=wear.rail_density,
+    )
+    warnings = list(design.warnings)
+    if wear.initial_amplitude >= wear.grinding_amplitude:
+        raise ConfigError(
+            file,
+            [
+                Problem(
+                    "wear.initial_amplitude",
+                    f"must be < grinding_amplitude {wear.grinding_amplitude!r} "
+                    f"(got {wear.initial_amplitude!r})",
+                )
+            ],
+        )
+    return CorrugationModel(
+        design=design,
+        rail=rail_of(config),
+        support=support_of(config),
+        track_model=track.model,
+        position=0.0 if track.position == "sleeper" else 0.5,
+        contact=contact,
+        c11=c11,
+        creep_law=law,
+        creep_point=point,
+        operating_point=operating,
+        unsprung_mass=vehicle.unsprung_mass,
+        primary_stiffness=vehicle.primary_stiffness,
+        primary_damping=vehicle.primary_damping,
+        initial_amplitude=wear.initial_amplitude,
+        grinding_amplitude=wear.grinding_amplitude,
+        axles_per_day=wear.axles_per_day,
+        warnings=warnings,
+    )
+
+
+def absorbers_at_ratio(config: Config, model: CorrugationModel, ratio: float) -> list:
+    """The config's absorbers redesigned (equal peak) at inertia ratio ``ratio`` (0: none)."""
+    from dvatool.design.run import design_absorbers
+
+    if ratio <= 0.0:
+        return []
+    specs = [
+        a.model_copy(
+            update={
+                "method": "den-hartog",
+                "inertia_ratio": ratio,
+                "inertia": None,
+                "stiffness": None,
+                "damping": None,
+            }
+        )
+        for a in config.absorbers
+    ]
+    absorbers, _ = design_absorbers(
+        config.model_copy(update={"absorbers": specs}),
+        model.design.model,  # type: ignore[attr-defined]
+    )
+    return absorbers
+
+
+@dataclass(frozen=True)
+class GrowthSpectrum:
+    """Re G over a frequency grid for one absorber configuration."""
+
+    growth: np.ndarray  # Re G per wheel passage, NaN where flagged [-]
+    flags: np.ndarray  # roll-slip (linear model invalid)
+    peak_frequency_hz: float  # of the largest valid Re G, refined between grid points [Hz]
+    peak_growth: float  # [-]
+    months: float  # between grindings (inf if nothing grows) [month]
+
+
+def spectrum(
+    model: CorrugationModel,
+    f: np.ndarray,
+    g: np.ndarray,
+    flags: np.ndarray,
+    absorbers: list,
+) -> GrowthSpectrum:
+    """Mask the flagged points, locate the peak (grid, then bounded Brent refinement between
+    the neighbouring grid points) and the grinding interval."""
+    from scipy.optimize import minimize_scalar
+
+    growth = np.where(flags, np.nan, g.real)
+    if not np.any(np.isfinite(growth)):
+        return GrowthSpectrum(growth, flags, float("nan"), float("nan"), float("nan"))
+    k = int(np.nanargmax(growth))
+    peak_f, peak = float(f[k]), float(growth[k])
+    if 0 < k < f.size - 1 and not (flags[k - 1] or flags[k + 1]):
+
+        def minus_growth(x: float) -> float:
+            w = np.array([TWO_PI * x])
+            return -float(model.growth(w, absorbers)[0].real[0])
+
+        res = minimize_scalar(
+            minus_growth, bounds=(f[k - 1], f[k + 1]), method="bounded", options={"xatol": 1e-6}
+        )
+        if -res.fun > peak:
+            peak_f, peak = float(res.x), float(-res.fun)
+    return GrowthSpectrum(growth, flags, peak_f, peak, float(model.months(peak)))
+
+
+@dataclass(frozen=True)
+class CorrugationResult:
+    """Everything ``dvatool corrugation`` reports."""
+
+    name: str
+    model: CorrugationModel
+    frequency_hz: np.ndarray
+    without: GrowthSpectrum
+    with_absorbers: GrowthSpectrum
+    inertia_ratios: np.ndarray
+    sweep_peak_growth: np.ndarray
+    sweep_peak_frequency_hz: np.ndarray
+    sweep_months: np.ndarray
+    sweep_flagged: np.ndarray
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def omega(self) -> np.ndarray:
+        return TWO_PI * self.frequency_hz
+
+    @property
+    def wavelength_m(self) -> np.ndarray:
+        return self.model.operating_point.speed / self.frequency_hz
+
+
+def run_corrugation(
+    config: Config,
+    file: str = "<config>",
+    *,
+    frequency_hz: np.ndarray | None = None,
+    inertia_ratios: np.ndarray | None = None,
+) -> CorrugationResult:
+    """Growth spectra without/with the config's absorbers and the inertia-ratio sweep."""
+    model = build_corrugation(config, file)
+    if frequency_hz is None:
+        lo, hi, n = DEFAULT_FREQUENCY
+        frequency_hz = np.linspace(lo, hi, n)
+    f = np.asarray(frequency_hz, dtype=float)
+    omega = TWO_PI * f
+    r_zz = model.vertical(omega)
+    design = model.design
+    installed = list(design.absorbers)  # type: ignore[attr-defined]
+    g0, fl0 = model.growth(omega, [], vertical=r_zz)
+    g1, fl1 = model.growth(omega, installed, vertical=r_zz)
+    without = spectrum(model, f, g0, fl0, [])
+    with_abs = spectrum(model, f, g1, fl1, installed)
+    ratios = np.asarray([] if inertia_ratios is None else inertia_ratios, dtype=float)
+    peaks, peak_f, months, flagged = [], [], [], []
+    for lam in ratios:
+        absorbers = absorbers_at_ratio(config, model, float(lam))
+        g, fl = model.growth(omega, absorbers, vertical=r_zz)
+        s = spectrum(model, f, g, fl, absorbers)
+        peaks.append(s.peak_growth)
+        peak_f.append(s.peak_frequency_hz)
+        months.append(s.months)
+        flagged.append(bool(np.any(s.flags)))
+    warnings = list(model.warnings)
+    for label, s in (("without absorbers", without), ("with absorbers", with_abs)):
+        if np.all(s.flags):
+            warnings.append(
+                f"{label}: the creep loop 1 + (beta/V) j w R_xx is unstable (self-excited "
+                "roll-slip): no linear steady state, growth and grinding interval undefined"
+            )
+        elif np.any(s.flags):
+            warnings.append(
+                f"{label}: |1 + (beta/V) j w R_xx| < {ROLL_SLIP_MARGIN:g} at "
+                f"{_bands(f, s.flags)}: near self-excited roll-slip, the linear wear model does "
+                "not hold there (growth left undefined)"
+            )
+    if model.operating_point.beta < 0.0:
+        warnings.append(
+            f"beta = dF_x/dnu_x = {model.operating_point.beta:.4g} N < 0 (falling friction): the "
+            "creep force feeds the torsion instead of damping it"
+        )
+    if ratios.size and not config.absorbers:
+        warnings.append(
+            "no [[absorbers]] in the file: the inertia-ratio sweep has nothing to redesign"
+        )
+    if np.isinf(without.months):
+        warnings.append("without absorbers no wavelength grows (max Re G <= 0 on the grid)")
+    return CorrugationResult(
+        name=config.name or "",
+        model=model,
+        frequency_hz=f,
+        without=without,
+        with_absorbers=with_abs,
+        inertia_ratios=ratios,
+        sweep_peak_growth=np.asarray(peaks),
+        sweep_peak_frequency_hz=np.asarray(peak_f),
+        sweep_months=np.asarray(months),
+        sweep_flagged=np.asarray(flagged, dtype=bool),
+        warnings=warnings,
+    )
+
+
+def _bands(f: np.ndarray, flags: np.ndarray) -> str:
+    idx = np.flatnonzero(flags)
+    if idx.size == 0:
+        return ""
+    groups = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
+    return ", ".join(f"{f[g[0]]:.1f}-{f[g[-1]]:.1f} Hz" for g in groups)

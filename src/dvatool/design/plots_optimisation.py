@@ -1,0 +1,101 @@
+"""Figure of the optimised absorbers against their equal-peak start (matplotlib, lazily).
+
+One panel per targeted mode: |R_xx| at the response station over the mode's band (physics.md
+§2), in dB re 1 m/N, without absorbers, with the equal-peak designs and with the optimised ones;
+for a robust design also the optimised design on the worst host of the frequency scatter.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from dvatool.design.absorber import Absorber, equal_peak_design, rolling_receptance_with
+from dvatool.io.plotting import _plain_log_ticks, _pyplot, db
+from dvatool.model.wheelset import TWO_PI
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from dvatool.design.run import DesignResult
+
+
+def equal_peak_versions(result: DesignResult) -> list[Absorber]:
+    """The absorbers as the optimisers started from: equal peak (seed Eqs. 1-2) for every
+    optimised absorber, the others unchanged."""
+    out = []
+    for a in result.absorbers:
+        if "converged" not in a.extra:
+            out.append(a)
+            continue
+        k = result.model.mode_position(a.mode)
+        _, ka, ca = equal_peak_design(
+            a.effective_inertia, result.model.frequencies_hz[k], a.inertia_ratio
+        )
+        out.append(replace(a, stiffness=float(ka), damping=float(ca), loss_factor=0.0))
+    return out
+
+
+def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
+    """|R_xx| in each targeted band: without absorbers, equal peak, optimised."""
+    from dvatool.design.optimise import scaled_model
+
+    plt = _pyplot()
+    start = equal_peak_versions(result)
+    modes = result.modes
+    fig, axes = plt.subplots(
+        1, max(len(modes), 1), figsize=(max(6.4, 4.6 * len(modes)), 4.4), layout="constrained"
+    )
+    axes = np.atleast_1d(axes)
+    for ax, mode in zip(axes, modes, strict=False):
+        lo, hi = mode.band_hz
+        f = np.geomspace(lo, hi, points)
+        w = TWO_PI * f
+        ax.semilogx(
+            f,
+            db(result.receptance(f, with_absorbers=False)),
+            ":",
+            color="0.25",
+            label="without absorber",
+        )
+        ax.semilogx(
+            f,
+            db(rolling_receptance_with(result.model, w, result.station, start)),
+            "--",
+            color="tab:blue",
+            label="with absorber (equal peak)",
+        )
+        ax.semilogx(
+            f, db(result.receptance(f)), "-", color="tab:red", label="with absorber (optimised)"
+        )
+        robust = [
+            a for a in result.absorbers if a.mode == mode.mode and "frequency_scatter" in a.extra
+        ]
+        if robust:
+            delta = robust[0].extra["frequency_scatter"]
+            for s in (1 - delta, 1 + delta):
+                model = scaled_model(result.model, s)
+                r = rolling_receptance_with(model, w, result.station, result.absorbers)
+                ax.semilogx(
+                    f,
+                    db(r),
+                    "-",
+                    color="tab:red",
+                    lw=0.8,
+                    alpha=0.45,
+                    label=f"optimised, host frequencies x {s:g}",
+                )
+        methods = ", ".join(sorted({a.method for a in result.absorbers if a.mode == mode.mode}))
+        ax.set_title(f"mode {mode.mode} ({methods}): {mode.attenuation_db:.2f} dB", fontsize=10)
+        _plain_log_ticks(ax)
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel("|R_xx| [dB re 1 m/N]")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(loc="lower left", fontsize=7)
+    fig.suptitle(
+        f"{result.name or 'wheelset'}\noptimised absorbers, receptance at {result.station}",
+        fontsize=10,
+    )
+    return fig

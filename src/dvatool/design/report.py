@@ -1,0 +1,285 @@
+"""Result objects of the commands, each rendering to JSON payload, tables and CSV files."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from dvatool.design.run import DesignResult
+from dvatool.io.render import Column, Table
+from dvatool.model.wheelset import TorsionModel
+
+
+@dataclass(frozen=True)
+class ModesReport:
+    """``dvatool modes``: frequencies, damping, modal inertia, shapes, effective inertias."""
+
+    model: TorsionModel
+    count: int = 0  # 0: every mode
+
+    def _positions(self) -> list[int]:
+        n = self.model.n_modes if self.count <= 0 else min(self.count, self.model.n_modes)
+        return list(range(n))
+
+    def records(self) -> list[dict[str, Any]]:
+        m = self.model
+        out = []
+        for k in self._positions():
+            number = int(m.mode_numbers[k])
+            shape = {s: float(m.shapes[i, k]) for i, s in enumerate(m.stations)}
+            eff = {s: (None if number == 0 else m.effective_inertia(number, s)) for s in m.stations}
+            if number == 0:  # rigid body: every station sees the whole wheelset
+                eff = {
+                    s: float(m.modal_inertias[k] / m.shapes[i, k] ** 2)
+                    for i, s in enumerate(m.stations)
+                }
+            out.append(
+                {
+                    "index": number,
+                    "frequency_hz": float(m.frequencies_hz[k]),
+                    "damping_ratio": float(m.damping_ratios[k]),
+                    "modal_inertia": float(m.modal_inertias[k]),
+                    "shape": shape,
+                    "effective_inertia": {
+                        s: (v if v is not None and np.isfinite(v) else None) for s, v in eff.items()
+                    },
+                }
+            )
+        return out
+
+    def payload(self) -> dict[str, Any]:
+        return {
+            "source": self.model.source,
+            "rolling_radius": self.model.rolling_radius,
+            "stations": list(self.model.stations),
+            "modes": self.records(),
+        }
+
+    def tables(self) -> list[Table]:
+        summary = [
+            Column("index", "mode", "d"),
+            Column("frequency_hz", "f [Hz]", ".6g"),
+            Column("damping_ratio", "ζ [-]", ".4g"),
+            Column("modal_inertia", "μ [kg m²]", ".6g"),
+        ]
+        per_station = [
+            Column("index", "mode", "d"),
+            Column("station", "station", "s"),
+            Column("shape", "φ [-]", ".5f"),
+            Column("effective_inertia", "m_eff [kg m²]", ".6g"),
+        ]
+        records = self.records()
+        rows = [
+            {
+                "index": r["index"],
+                "station": s,
+                "shape": r["shape"][s],
+                "effective_inertia": r["effective_inertia"][s],
+            }
+            for r in records
+            for s in self.model.stations
+        ]
+        notes = [
+            "m_eff = μ / φ(station)², the inertia the mode shows at a station (seed §3.2); "
+            "'-' at a node."
+        ]
+        if self.count and self.count < self.model.n_modes:
+            notes.append(f"first {self.count} of {self.model.n_modes} modes (--count 0: all)")
+        return [
+            Table("Torsion modes", summary, records, name="modes"),
+            Table(
+                "Mode shapes and effective inertias", per_station, rows, name="shapes", notes=notes
+            ),
+        ]
+
+
+ABSORBER_COLUMNS = [
+    Column("name", "absorber", "s"),
+    Column("mode", "mode", "d"),
+    Column("station", "station", "s"),
+    Column("method", "method", "s"),
+    Column("mode_frequency_hz", "f_k [Hz]", ".6g"),
+    Column("effective_inertia", "m [kg m²]", ".6g"),
+    Column("inertia_ratio", "λ [-]", ".4g"),
+    Column("inertia", "J_a [kg m²]", ".6g"),
+    Column("tuned_frequency_hz", "f_a [Hz]", ".6g"),
+    Column("stiffness", "k_a [N m/rad]", ".6g"),
+    Column("damping", "c_a [N m s/rad]", ".5g"),
+    Column("damping_ratio", "ζ [-]", ".5g"),
+]
+
+OPTIMISATION_COLUMNS = [
+    Column("name", "absorber", "s"),
+    Column("method", "method", "s"),
+    Column("objective_db", "objective [dB]", ".3f"),
+    Column("attenuation_equal_peak_db", "EP [dB]", ".2f"),
+    Column("attenuation_db", "opt [dB]", ".2f"),
+    Column("attenuation_gain_db", "gain [dB]", "+.2f"),
+    Column("converged", "converged", "s"),
+]
+LOSS_FACTOR_COLUMNS = [
+    Column("damping_model", "damping model", "s"),
+    Column("loss_factor_given", "η given", ".3g"),
+    Column("loss_factor_needed", "η needed", ".3g"),
+    Column("attenuation_unconstrained_db", "free [dB]", ".2f"),
+    Column("attenuation_lost_db", "lost [dB]", ".2f"),
+]
+ROBUST_COLUMNS = [
+    Column("frequency_scatter", "scatter [-]", ".3g"),
+    Column("attenuation_nominal_db", "nominal [dB]", ".2f"),
+    Column("attenuation_worst_db", "worst [dB]", ".2f"),
+    Column("attenuation_worst_equal_peak_db", "worst EP [dB]", ".2f"),
+]
+
+MODE_COLUMNS = [
+    Column("index", "mode", "d"),
+    Column("frequency_hz", "f [Hz]", ".6g"),
+    Column("damping_ratio", "ζ [-]", ".4g"),
+    Column("peak_without", "peak without [m/N]", ".5g"),
+    Column("peak_with", "peak with [m/N]", ".5g"),
+    Column("peak_frequency_with_hz", "f peak with [Hz]", ".6g"),
+    Column("attenuation_db", "attenuation [dB]", ".2f"),
+]
+
+
+@dataclass(frozen=True)
+class DesignReport:
+    """``dvatool design``: absorber parameters and per-mode attenuation."""
+
+    result: DesignResult
+
+    def absorber_records(self) -> list[dict[str, Any]]:
+        out = []
+        for a in self.result.absorbers:
+            k = self.result.model.mode_position(a.mode)
+            rec = {
+                "name": a.name,
+                "mode": a.mode,
+                "station": a.station,
+                "method": a.method,
+                "mode_frequency_hz": float(self.result.model.frequencies_hz[k]),
+                "effective_inertia": a.effective_inertia,
+                "inertia_ratio": a.inertia_ratio,
+                "inertia": a.inertia,
+                "tuned_frequency_hz": a.tuned_frequency_hz,
+                "stiffness": a.stiffness,
+                "damping": a.damping,
+                "damping_ratio": a.damping_ratio,
+            }
+            if a.loss_factor:
+                rec["loss_factor"] = a.loss_factor
+            rec.update(a.extra)
+            out.append(rec)
+        return out
+
+    def mode_records(self) -> list[dict[str, Any]]:
+        return [
+            {
+                "index": m.mode,
+                "frequency_hz": m.frequency_hz,
+                "damping_ratio": m.damping_ratio,
+                "band_hz": list(m.band_hz),
+                "peak_without": m.peak_without,
+                "peak_frequency_without_hz": m.peak_frequency_without_hz,
+                "peak_with": m.peak_with,
+                "peak_frequency_with_hz": m.peak_frequency_with_hz,
+                "attenuation_db": m.attenuation_db,
+            }
+            for m in self.result.modes
+        ]
+
+    def payload(self) -> dict[str, Any]:
+        return {
+            "name": self.result.name,
+            "response_station": self.result.station,
+            "rolling_radius": self.result.model.rolling_radius,
+            "modes": self.mode_records(),
+            "absorbers": self.absorber_records(),
+        }
+
+    def optimisation_tables(self) -> list[Table]:
+        """Per optimised absorber: criterion value, dB gained over equal peak; loss factor
+        needed vs given; worst case under frequency scatter (empty when nothing optimised)."""
+        rows = [r for r in self.absorber_records() if "converged" in r]
+        if not rows:
+            return []
+        notes = [
+            "objective: the minimised criterion in dB re the wheelset without absorbers (band "
+            "peak for h-infinity and loss-factor, band H2 for h2; worst host if robust). "
+            "EP / opt: attenuation of the absorber's mode (physics.md §2) with the equal-peak "
+            "designs / the optimised ones, all absorbers installed."
+        ]
+        out = [Table("Optimisation", OPTIMISATION_COLUMNS, rows, name="optimisation", notes=notes)]
+        lf = [r for r in rows if "loss_factor_needed" in r]
+        if lf:
+            notes = [
+                "η needed: 2 ζ of the unconstrained h-infinity optimum; free: its attenuation; "
+                "lost: free minus the material-constrained design's."
+            ]
+            out.append(
+                Table(
+                    "Material-constrained design (loss-factor)",
+                    [OPTIMISATION_COLUMNS[0], *LOSS_FACTOR_COLUMNS],
+                    lf,
+                    name="loss_factor",
+                    notes=notes,
+                )
+            )
+        rb = [r for r in rows if "attenuation_worst_db" in r]
+        if rb:
+            notes = [
+                "worst: smallest attenuation when every host frequency is scaled by "
+                "1 ± scatter; worst EP: the same for the equal-peak design."
+            ]
+            out.append(
+                Table(
+                    "Robust design (host frequency scatter)",
+                    [OPTIMISATION_COLUMNS[0], *ROBUST_COLUMNS],
+                    rb,
+                    name="robust",
+                    notes=notes,
+                )
+            )
+        return out
+
+    def tables(self) -> list[Table]:
+        return [
+            Table("Absorbers", ABSORBER_COLUMNS, self.absorber_records(), name="absorbers"),
+            *self.optimisation_tables(),
+            Table(
+                f"Attenuation at {self.result.station} (rolling-direction receptance, band peaks)",
+                MODE_COLUMNS,
+                self.mode_records(),
+                name="modes",
+            ),
+        ]
+
+    def receptance_table(self, points: int = 2000) -> Table:
+        """Receptance without and with absorbers on a log grid (for receptance.csv)."""
+        f = self.result.frequency_grid_hz(points)
+        r0 = self.result.receptance(f, with_absorbers=False)
+        r1 = self.result.receptance(f, with_absorbers=True)
+        columns = {
+            "f": f,
+            "m0": np.abs(r0),
+            "p0": np.degrees(np.angle(r0)),
+            "m1": np.abs(r1),
+            "p1": np.degrees(np.angle(r1)),
+        }
+        keys = list(columns)
+        rows = [
+            dict(zip(keys, values, strict=True))
+            for values in zip(
+                *(np.asarray(v, dtype=float).tolist() for v in columns.values()), strict=True
+            )
+        ]
+        cols = [
+            Column("f", "frequency_hz"),
+            Column("m0", "magnitude_without_m_per_n"),
+            Column("p0", "phase_without_deg"),
+            Column("m1", "magnitude_with_m_per_n"),
+            Column("p1", "phase_with_deg"),
+        ]
+        return Table("Receptance", cols, rows, name="receptance")

@@ -1,0 +1,298 @@
+"""From a validated config to a model, absorber designs and their attenuation.
+
+The physics lives in :mod:`dvatool.model.wheelset`, :mod:`dvatool.model.receptance` and
+:mod:`dvatool.design.absorber`; this module only wires a :class:`~dvatool.config.Config` to them and
+turns the model-dependent checks (a mode that does not exist, an absorber at a node) into
+:class:`~dvatool.config.ConfigError` problems.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dvatool.config import (
+    OPTIMISING_METHODS,
+    Config,
+    ConfigError,
+    Problem,
+    config_stations,
+    default_response_station,
+)
+from dvatool.design.absorber import (
+    Absorber,
+    ModeAttenuation,
+    equal_peak_design,
+    mode_attenuation,
+    rolling_receptance_with,
+)
+from dvatool.design.optimise import Goal, optimise_absorbers
+from dvatool.model.wheelset import TWO_PI, Shaft, TorsionModel, modal_model, shaft_line_model
+
+NODE_TOLERANCE = 1e-3  # |phi(d)| / max |phi| below which a station is a node
+NEAR_NODE = 0.2  # below which the absorber needs a very large inertia: warn
+
+
+def build_model(config: Config) -> TorsionModel:
+    """The :class:`TorsionModel` of a config (modal data, or the shaft line's FE modes)."""
+    ws = config.wheelset
+    stations = config_stations(config)
+    if ws.modes is not None:
+        shapes = np.array([[m.shape[s] for m in ws.modes] for s in stations], dtype=float)
+        return modal_model(
+            stations,
+            [m.frequency for m in ws.modes],
+            [m.damping_ratio or 0.0 for m in ws.modes],
+            [m.modal_inertia for m in ws.modes],
+            shapes,
+            rolling_radius=ws.rolling_radius,
+        )
+    shafts = [
+        Shaft(
+            start=s.between[0],
+            end=s.between[1],
+            length=s.length,
+            diameter=s.diameter,
+            bore=s.bore,
+            shear_modulus=s.shear_modulus,
+            density=s.density,
+            elements=s.elements,
+        )
+        for s in ws.shafts or []
+    ]
+    damping = ws.damping
+    return shaft_line_model(
+        stations,
+        [s.inertia for s in ws.stations or []],
+        shafts,
+        rolling_radius=ws.rolling_radius,
+        damping_ratio=damping.ratio if damping else 0.005,
+        damping_ratios=tuple(damping.ratios) if damping else (),
+    )
+
+
+def response_station(config: Config) -> str:
+    """Where receptances and attenuations are evaluated (default: the first wheel)."""
+    return config.wheelset.response_station or default_response_station(config_stations(config))
+
+
+def _largest_amplitude_station(model: TorsionModel, mode: int) -> str:
+    k = model.mode_position(mode)
+    return model.stations[int(np.argmax(np.abs(model.shapes[:, k])))]
+
+
+def design_absorbers(
+    config: Config, model: TorsionModel, file: str = "<config>"
+) -> tuple[list[Absorber], list[str]]:
+    """Absorbers of the config, designed (equal peak) or as given, plus warnings.
+
+    Raises :class:`ConfigError` for absorbers on modes the model lacks or at a node.
+    """
+    problems: list[Problem] = []
+    warnings: list[str] = []
+    absorbers: list[Absorber] = []
+    torsional = model.torsional_mode_numbers
+    for i, spec in enumerate(config.absorbers):
+        where = f"absorbers[{i}]"
+        if spec.mode not in torsional:
+            problems.append(
+                Problem(
+                    f"{where}.mode",
+                    f"the model has no torsional mode {spec.mode} "
+                    f"(it has modes {torsional[0]}..{torsional[-1]})"
+                    if torsional
+                    else f"the model has no torsional mode {spec.mode} (only a rigid-body mode)",
+                )
+            )
+            continue
+        k = model.mode_position(spec.mode)
+        ratio = model.modal_amplitude_ratio(spec.mode, spec.station)
+        best = _largest_amplitude_station(model, spec.mode)
+        if ratio < NODE_TOLERANCE:
+            problems.append(
+                Problem(
+                    f"{where}.station",
+                    f'"{spec.station}" is at a node of mode {spec.mode} (modal amplitude '
+                    f"{ratio:.1e} of the largest): an absorber there does nothing; put it at "
+                    f'"{best}", where the amplitude is largest',
+                )
+            )
+            continue
+        if ratio < NEAR_NODE:
+            warnings.append(
+                f'{where}.station: "{spec.station}" is near a node of mode {spec.mode} '
+                f"(amplitude {ratio:.2f} of the largest): the absorber must be "
+                f'{1 / ratio**2:.0f} times heavier than at "{best}"'
+            )
+        if model.damping_ratios[k] == 0.0:
+            problems.append(
+                Problem(
+                    f"{where}.mode",
+                    f"mode {spec.mode} has zero damping, so its peak without absorber is "
+                    "unbounded and the attenuation undefined; give it a damping ratio > 0",
+                )
+            )
+            continue
+        m_eff = model.effective_inertia(spec.mode, spec.station)
+        name = spec.name or f"A{i + 1}"
+        if spec.method == "den-hartog" or spec.method in OPTIMISING_METHODS:
+            ja, ka, ca = equal_peak_design(m_eff, model.frequencies_hz[k], spec.inertia_ratio)
+            loss = 0.0
+        else:
+            ja = spec.inertia if spec.inertia is not None else spec.inertia_ratio * m_eff
+            ka, ca, loss = spec.stiffness, spec.damping, spec.loss_factor or 0.0
+        absorbers.append(
+            Absorber(
+                name=name,
+                mode=spec.mode,
+                station=spec.station,
+                method=spec.method,
+                inertia=float(ja),
+                stiffness=float(ka),
+                damping=float(ca),
+                loss_factor=float(loss),
+                effective_inertia=m_eff,
+            )
+        )
+    if problems:
+        raise ConfigError(file, problems)
+    goals = design_goals(config)
+    if any(g is not None for g in goals):
+        absorbers = optimise(config, model, absorbers, goals, warnings)
+    return absorbers, warnings
+
+
+def design_goals(config: Config) -> list[Goal | None]:
+    """The optimisation goal of each absorber (None: equal peak or given, not optimised)."""
+    goals: list[Goal | None] = []
+    for spec in config.absorbers:
+        if spec.method not in OPTIMISING_METHODS:
+            goals.append(None)
+            continue
+        goals.append(
+            Goal(
+                method=spec.method,
+                loss_factor=spec.loss_factor or 0.0,
+                damping_model=spec.damping_model or "hysteretic",
+                frequency_scatter=spec.robust.frequency_scatter if spec.robust else 0.0,
+            )
+        )
+    return goals
+
+
+def optimise(
+    config: Config,
+    model: TorsionModel,
+    absorbers: list[Absorber],
+    goals: list[Goal | None],
+    warnings: list[str],
+) -> list[Absorber]:
+    """Optimise the equal-peak designs on the full model (:mod:`dvatool.design.optimise`); a search
+    that does not converge adds a warning (and ``converged: false`` in the absorber's record).
+    """
+    designs = optimise_absorbers(
+        model, absorbers, response_station(config), goals, joint=config.design.joint
+    )
+    for i, a in enumerate(designs):
+        if goals[i] is not None and not a.extra.get("converged", True):
+            warnings.append(
+                f"absorbers[{i}] ({a.name}): the {a.method} optimisation did not converge "
+                f"({a.extra.get('convergence_message', '')}); the design is the best found, "
+                "not a verified optimum"
+            )
+    return designs
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """A designed wheelset: model, absorbers and the attenuation of each targeted mode."""
+
+    name: str
+    model: TorsionModel
+    station: str
+    absorbers: list[Absorber]
+    modes: list[ModeAttenuation]
+    warnings: list[str] = field(default_factory=list)
+
+    def receptance(self, frequency_hz: np.ndarray, *, with_absorbers: bool = True) -> np.ndarray:
+        """Rolling-direction receptance at the response station. [m/N]"""
+        omega = TWO_PI * np.asarray(frequency_hz, dtype=float)
+        absorbers = self.absorbers if with_absorbers else []
+        return rolling_receptance_with(self.model, omega, self.station, absorbers)
+
+    def frequency_grid_hz(self, points: int = 2000) -> np.ndarray:
+        """Log grid covering every targeted band (or the first torsion's). [Hz]"""
+        targets = [m.frequency_hz for m in self.modes] or [
+            f
+            for f, n in zip(self.model.frequencies_hz, self.model.mode_numbers, strict=True)
+            if n == 1
+        ]
+        lo, hi = 0.4 * min(targets), 2.5 * max(targets)
+        grid = np.geomspace(lo, hi, points)
+        peaks = [m.peak_frequency_without_hz for m in self.modes]
+        peaks += [m.peak_frequency_with_hz for m in self.modes]
+        return np.unique(np.concatenate([grid, peaks]))
+
+
+def evaluate(
+    model: TorsionModel, absorbers: list[Absorber], station: str, name: str = ""
+) -> DesignResult:
+    """Attenuation of every mode targeted by an absorber, all absorbers installed."""
+    targeted = sorted({a.mode for a in absorbers})
+    modes = [mode_attenuation(model, absorbers, m, station) for m in targeted]
+    return DesignResult(name=name, model=model, station=station, absorbers=absorbers, modes=modes)
+
+
+def close_mode_warnings(model: TorsionModel, targeted: list[int]) -> list[str]:
+    """Targeted modes whose half-power bands overlap another torsional mode's."""
+    out: list[str] = []
+    numbers = model.torsional_mode_numbers
+    for n in targeted:
+        k = model.mode_position(n)
+        fk, zk = model.frequencies_hz[k], model.damping_ratios[k]
+        for m in numbers:
+            j = model.mode_position(m)
+            fj, zj = model.frequencies_hz[j], model.damping_ratios[j]
+            if m != n and (m > n or m not in targeted) and abs(fj - fk) < zk * fk + zj * fj:
+                out.append(
+                    f"modes {min(n, m)} and {max(n, m)} ({fk:.6g} Hz, {fj:.6g} Hz) are closer "
+                    "than their half-power bandwidths: their peaks merge and the attenuation of "
+                    "each, taken in its own band, is not meaningful; treat them as one mode"
+                )
+    return out
+
+
+def numerical_problem(exc: BaseException) -> str:
+    """One line for an arithmetic failure (overflow, 0/0, ...) in a computation."""
+    args = exc.args
+    text = str(args[1]) if len(args) == 2 and isinstance(args[0], int) else str(exc)
+    hint = "" if "physical range" in text else " (a value far outside the physical range?)"
+    return f"numerical problem: {text or type(exc).__name__}{hint}"
+
+
+def _check_finite(modes: list[ModeAttenuation]) -> None:
+    for m in modes:
+        peaks = (m.peak_without, m.peak_with)
+        if not all(np.isfinite(p) and p > 0.0 for p in peaks):
+            raise FloatingPointError(
+                f"mode {m.mode}: the receptance peak is {m.peak_without:.3g} m/N without and "
+                f"{m.peak_with:.3g} m/N with absorbers (zero or not finite): a value far "
+                "outside the physical range?"
+            )
+
+
+def run_design(config: Config, file: str = "<config>") -> DesignResult:
+    """Build the model, design every absorber and evaluate the attenuations.
+
+    Raises :class:`ConfigError` for model-dependent input problems and ``FloatingPointError``
+    when a peak comes out zero or not finite (values far outside the physical range).
+    """
+    model = build_model(config)
+    absorbers, warnings = design_absorbers(config, model, file)
+    result = evaluate(model, absorbers, response_station(config), config.name or "")
+    _check_finite(result.modes)
+    warnings += close_mode_warnings(model, [m.mode for m in result.modes])
+    if not absorbers:
+        warnings.append("no [[absorbers]]: nothing to design or evaluate")
+    return DesignResult(**{**result.__dict__, "warnings": warnings})

@@ -1,0 +1,112 @@
+"""Band limits and a real peak finder for receptance magnitudes (physics.md §2)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from dvatool.model.wheelset import TorsionModel
+
+
+def band_edges(model: TorsionModel, mode_number: int) -> tuple[float, float]:
+    """Attenuation band of a torsional mode. [rad/s]
+
+    From the geometric mean of omega_k and the previous torsional mode (0.5 omega_k for the
+    first) to the geometric mean of omega_k and the next one (2 omega_k for the last), as
+    physics.md §2 defines it. The rigid-body mode is not a torsional mode.
+    """
+    torsional = np.sort(model.omega[model.mode_numbers > 0])
+    wk = model.omega[model.mode_position(mode_number)]
+    below = torsional[torsional < wk]
+    above = torsional[torsional > wk]
+    lo = np.sqrt(wk * below[-1]) if below.size else 0.5 * wk
+    hi = np.sqrt(wk * above[0]) if above.size else 2.0 * wk
+    return float(lo), float(hi)
+
+
+def grid_points(lo: float, hi: float, min_damping: float) -> int:
+    """Points of a log grid over [lo, hi] fine enough to bracket a peak of damping ratio
+    ``min_damping`` (at least four points per half-power bandwidth)."""
+    zeta = max(float(min_damping), 1e-6)
+    n = int(np.ceil(np.log(hi / lo) / (zeta / 2.0))) + 1
+    n = int(np.clip(n, 400, 400_000))
+    # even: the log-midpoint of a symmetric band (an undamped mode's exact resonance) is skipped
+    return n + n % 2
+
+
+def golden_section_max(
+    magnitude: Callable[[np.ndarray], np.ndarray],
+    lo: np.ndarray,
+    hi: np.ndarray,
+    *,
+    xtol: float = 1e-11,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Maximise a unimodal function on many brackets [lo_i, hi_i] at once (golden section).
+
+    All brackets advance together, one vectorised call of ``magnitude`` per iteration; the
+    abscissa is log(omega), so ``xtol`` is a relative frequency tolerance. [-]
+
+    Returns the abscissae and values of the maxima (arrays like ``lo``).
+    """
+    invphi = (np.sqrt(5.0) - 1.0) / 2.0
+    a, b = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    c = b - invphi * (b - a)
+    d = a + invphi * (b - a)
+    fc, fd = magnitude(np.exp(c)), magnitude(np.exp(d))
+    n_iter = int(np.ceil(np.log(xtol / max(float(np.max(b - a)), xtol)) / np.log(invphi)))
+    for _ in range(max(n_iter, 1)):
+        left = fc > fd  # the maximum is in [a, d]
+        b = np.where(left, d, b)
+        a = np.where(left, a, c)
+        new_c = b - invphi * (b - a)
+        new_d = a + invphi * (b - a)
+        # reuse the kept interior point, evaluate the other
+        c_next = np.where(left, new_c, d)
+        d_next = np.where(left, c, new_d)
+        f_new = magnitude(np.exp(np.where(left, new_c, new_d)))
+        fc, fd = np.where(left, f_new, fd), np.where(left, fc, f_new)
+        c, d = c_next, d_next
+    x = np.where(fc > fd, c, d)
+    return x, np.maximum(fc, fd)
+
+
+def find_peak(
+    magnitude: Callable[[np.ndarray], np.ndarray],
+    lo: float,
+    hi: float,
+    *,
+    min_damping: float = 0.005,
+    refine_within_db: float = 2.0,
+) -> tuple[float, float]:
+    """Largest value of ``magnitude`` on [lo, hi], located by a grid plus local refinement.
+
+    A logarithmic grid, spaced by the smallest damping ratio present, brackets every local
+    maximum; each maximum within ``refine_within_db`` of the largest is refined by golden-section
+    search on log(omega) to a relative frequency tolerance of 1e-11, far inside 0.01 dB.
+
+    Parameters
+    ----------
+    magnitude : vectorised ``omega [rad/s] -> |R| (>= 0)``.
+    lo, hi : band. [rad/s]
+    min_damping : smallest damping ratio of the modes and absorbers in the band. [-]
+
+    Returns
+    -------
+    omega_peak [rad/s], peak magnitude (units of ``magnitude``).
+    """
+    x = np.linspace(np.log(lo), np.log(hi), grid_points(lo, hi, min_damping))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v = np.asarray(magnitude(np.exp(x)), dtype=float)
+    if not np.all(np.isfinite(v)):
+        raise FloatingPointError("receptance is not finite inside the band")
+    best = int(np.argmax(v))
+    best_x, best_v = float(x[best]), float(v[best])
+    interior = np.flatnonzero((v[1:-1] >= v[:-2]) & (v[1:-1] >= v[2:])) + 1
+    keep = interior[v[interior] >= best_v * 10 ** (-refine_within_db / 20)]
+    if keep.size:
+        xs, vs = golden_section_max(magnitude, x[keep - 1], x[keep + 1])
+        i = int(np.argmax(vs))
+        if vs[i] > best_v:
+            best_x, best_v = float(xs[i]), float(vs[i])
+    return float(np.exp(best_x)), best_v

@@ -1,0 +1,220 @@
+"""Figures of ``dvatool ring``: the ring's dimensioned cross-section and attenuation vs T.
+
+matplotlib is imported only when a plot is asked for; each function returns a Figure.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from dvatool.io.plotting import _pyplot
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from dvatool.ring.run import RingDesign, RingResult
+
+ELASTOMER = "#e8a33d"
+METAL = "#8fa8c8"
+AXLE = "0.82"
+
+
+def _dimension(ax, p0, p1, text, *, offset=(0, 0), ha="center", va="center", fontsize=8):
+    ax.annotate(
+        "",
+        xy=p1,
+        xytext=p0,
+        arrowprops={"arrowstyle": "<->", "lw": 0.8, "color": "k", "shrinkA": 0, "shrinkB": 0},
+    )
+    mid = ((p0[0] + p1[0]) / 2, (p0[1] + p1[1]) / 2)
+    ax.annotate(
+        text,
+        mid,
+        xytext=offset,
+        textcoords="offset points",
+        ha=ha,
+        va=va,
+        fontsize=fontsize,
+        bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.85},
+    )
+
+
+def plot_ring_section(design: RingDesign) -> Figure:
+    """Dimensioned ring on the axle: axial section (left) and end view (right), in mm."""
+    from matplotlib.patches import Circle, Rectangle
+
+    plt = _pyplot()
+    g = design.ring.geometry
+    spec = design.spec
+    mm = 1e3
+    ri, ro, big, length = mm * g.axle_radius, mm * g.ring_bore, mm * g.outer_radius, mm * g.width
+    rmax, lmax = mm * spec.max_outer_radius, mm * spec.max_width
+    fig, (ax, end) = plt.subplots(
+        1, 2, figsize=(10.5, 5.2), layout="constrained", gridspec_kw={"width_ratios": [1.45, 1]}
+    )
+    z0, z1 = -0.6 * length, 1.6 * length
+    # axle (cut), elastomer, rings, mirrored about the axis
+    ax.add_patch(Rectangle((z0, -ri), z1 - z0, 2 * ri, fc=AXLE, ec="0.4", hatch="//", lw=0.8))
+    for sign in (1, -1):
+        lo = ri if sign > 0 else -ro
+        ax.add_patch(Rectangle((0, lo), length, ro - ri, fc=ELASTOMER, ec="k", lw=0.6))
+        lo = ro if sign > 0 else -big
+        ax.add_patch(Rectangle((0, lo), length, big - ro, fc=METAL, ec="k", lw=0.8, hatch="\\\\"))
+    ax.add_patch(Rectangle((0, ri), lmax, rmax - ri, fill=False, ec="tab:red", ls="--", lw=0.8))
+    ax.annotate(
+        "clearance (max_outer_radius, max_width)",
+        (lmax, rmax),
+        xytext=(-2, 3),
+        textcoords="offset points",
+        ha="right",
+        va="bottom",
+        fontsize=7,
+        color="tab:red",
+    )
+    ax.axhline(0, color="k", lw=0.7, ls=(0, (8, 3, 1, 3)))
+    _dimension(
+        ax, (z0 + 0.15 * length, 0), (z0 + 0.15 * length, ri), f"r_i = {ri:.1f}", offset=(22, 0)
+    )
+    _dimension(ax, (1.25 * length, 0), (1.25 * length, big), f"R = {big:.2f}", offset=(24, 0))
+    _dimension(
+        ax, (0, -big - 0.12 * big), (length, -big - 0.12 * big), f"L = {length:.2f}", offset=(0, -9)
+    )
+    ax.annotate(
+        f"h = {mm * g.layer_thickness:.3f} mm\n{spec.material}",
+        (0.5 * length, 0.5 * (ri + ro)),
+        xytext=(-0.45 * length, 0.55 * (ri + big)),
+        fontsize=8,
+        ha="center",
+        arrowprops={"arrowstyle": "->", "lw": 0.8},
+        bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": ELASTOMER},
+    )
+    ax.annotate(
+        f"{spec.ring_material} half-rings\nr_o = {ro:.2f}",
+        (0.5 * length, 0.5 * (ro + big)),
+        xytext=(1.05 * length, 0.8 * big + 0.2 * rmax),
+        fontsize=8,
+        ha="left",
+        arrowprops={"arrowstyle": "->", "lw": 0.8},
+        bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": METAL},
+    )
+    ax.text(z0 + 0.02 * length, -0.5 * ri, "axle", fontsize=8, va="center")
+    ax.set_xlim(z0, z1)
+    ax.set_ylim(-1.3 * max(big, 0.6 * rmax), 1.12 * rmax)
+    ax.set_aspect("equal")
+    ax.set_xlabel("axial position z [mm]")
+    ax.set_ylabel("radius r [mm]")
+    ax.set_title("axial section through the axle", fontsize=10)
+    # end view: two half-rings split on a diameter, the layer, the axle
+    end.add_patch(Circle((0, 0), big, fc=METAL, ec="k", lw=0.8))
+    end.add_patch(Circle((0, 0), ro, fc=ELASTOMER, ec="k", lw=0.6))
+    end.add_patch(Circle((0, 0), ri, fc=AXLE, ec="0.4", lw=0.8, hatch="//"))
+    end.add_patch(Circle((0, 0), rmax, fill=False, ec="tab:red", ls="--", lw=0.8))
+    end.plot([-big, -ro], [0, 0], color="k", lw=1.6)
+    end.plot([ro, big], [0, 0], color="k", lw=1.6)
+    end.annotate(
+        "split line of\nthe half-rings",
+        (-(ro + big) / 2, 0),
+        xytext=(-big, -1.25 * big),
+        fontsize=7,
+        arrowprops={"arrowstyle": "->", "lw": 0.6},
+    )
+    end.set_xlim(-1.15 * rmax, 1.15 * rmax)
+    end.set_ylim(-1.15 * rmax, 1.15 * rmax)
+    end.set_aspect("equal")
+    end.set_xlabel("[mm]")
+    end.set_title("end view", fontsize=10)
+    a = design.absorber
+    title = (
+        f"{a.name}: ring on the axle (dimensions in mm)\nJ_a = {design.ring.inertia:.4g} kg m², "
+        f"k_a = {a.stiffness:.4g} N m/rad, c_a = {a.damping:.3g} N m s/rad, "
+        f"f_a = {design.tuned_frequency_hz:.1f} Hz, ring mass {design.ring.mass:.3g} kg"
+    )
+    if not design.sizing.feasible:
+        title += f"\nclosest feasible ring: {', '.join(design.sizing.limits)} binds"
+    fig.suptitle(title, fontsize=9.5, color="k" if design.sizing.feasible else "tab:red")
+    return fig
+
+
+def plot_attenuation_vs_temperature(result: RingResult) -> Figure:
+    """Attenuation of each ring's mode (top) and its tuning and loss factor (bottom) vs T."""
+    plt = _pyplot()
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8.5, 7.0), sharex=True, layout="constrained")
+    eta_ax = bottom.twinx()
+    ideal = {m.mode: m.equal_peak_attenuation_db for m in result.modes}
+    modes = {m.mode: m.frequency_hz for m in result.modes}
+    colors = ["tab:red", "tab:green", "tab:purple", "tab:brown"]
+    for i, d in enumerate(result.designs):
+        color = colors[i % len(colors)]
+        t = [p.temperature for p in d.sweep]
+        label = f"{d.absorber.name} ({d.spec.material}), mode {d.absorber.mode}"
+        top.plot(
+            t,
+            [p.attenuation_db for p in d.sweep],
+            "o-",
+            ms=3,
+            color=color,
+            label=f"with ring {label}",
+        )
+        top.axhline(
+            ideal[d.absorber.mode],
+            color=color,
+            ls="--",
+            lw=0.9,
+            label=f"equal-peak ideal, mode {d.absorber.mode}",
+        )
+        w = d.worst_case
+        top.annotate(
+            f"worst {w.attenuation_db:.1f} dB at {w.temperature:g} °C",
+            (w.temperature, w.attenuation_db),
+            xytext=(6, 6),
+            textcoords="offset points",
+            fontsize=8,
+            color=color,
+        )
+        bottom.plot(
+            t,
+            [p.tuned_frequency_hz for p in d.sweep],
+            "o-",
+            ms=3,
+            color=color,
+            label=f"f_a of {d.absorber.name}",
+        )
+        bottom.axhline(
+            modes[d.absorber.mode],
+            color=color,
+            ls=":",
+            lw=0.9,
+            label=f"mode {d.absorber.mode} without absorber",
+        )
+        eta_ax.plot(
+            t,
+            [p.loss_factor for p in d.sweep],
+            "s--",
+            ms=3,
+            color="0.45",
+            label=f"η of {d.spec.material}",
+        )
+    for a in (top, bottom):
+        a.axvline(result.temperature, color="tab:blue", lw=0.8, ls="--", alpha=0.7)
+        a.grid(True, alpha=0.3)
+    top.annotate(
+        "design",
+        (result.temperature, 1.0),
+        xycoords=("data", "axes fraction"),
+        xytext=(3, -22),
+        textcoords="offset points",
+        fontsize=8,
+        color="tab:blue",
+    )
+    top.set_ylabel("attenuation [dB]")
+    top.set_ylim(bottom=0)
+    top.legend(fontsize=8, loc="lower right")
+    top.set_title(f"{result.name or 'wheelset'}: realised ring(s) over temperature", fontsize=10)
+    bottom.set_xlabel("temperature [°C]")
+    bottom.set_ylabel("absorber tuning f_a [Hz]")
+    eta_ax.set_ylabel("loss factor η [-]")
+    eta_ax.set_ylim(bottom=0)
+    lines = bottom.get_legend_handles_labels()
+    lines2 = eta_ax.get_legend_handles_labels()
+    bottom.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=8, loc="upper right")
+    return fig

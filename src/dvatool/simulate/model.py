@@ -1,0 +1,741 @@
+"""Time-domain roll-slip simulation of a wheelset on a roller rig (seed §5.2-5.4, docs/simulate.md).
+
+Model
+-----
+Degrees of freedom: the wheelset's modal coordinates q_k (rigid-body rotation and torsion modes of
+the core :class:`~dvatool.model.wheelset.TorsionModel`) and the absolute rotation of each absorber,
+all measured from a reference frame turning at the steady rolling speed Omega_ref. Two (or more)
+wheel-roller contacts at stations s_i with rolling radii r_i; the roller is rigid with surface
+speed V. The rotation of station s is ``theta_s = sum_k phi_k(s) q_k``.
+
+    M x'' + C x' + K x = sum_i b_i T_i,       T_i = -r_i F_i        (the creep force acts on the
+                                                                     wheel as -F_x, physics.md §4)
+    nu_i = (r_i (Omega_ref + theta_i') - V) / V                      (longitudinal creepage)
+    F_i  = F(nu_i, N_i),  N_i = N_i0 + s_i dN(t)                     (creep law, shaker on side s)
+    (L / V) F_i' + F_i = F(nu_i, N_i)                                (optional relaxation)
+
+M = diag(mu_k, J_a), C = modal damping 2 zeta_k omega_k mu_k plus the absorbers' dashpots, K =
+modal stiffness mu_k omega_k^2 plus the absorbers' springs. The steady state (constant shaker
+force 0) fixes Omega_ref (zero net creep torque on the rigid-body mode) and the static twist.
+
+Integration: exponential Runge-Kutta (ETD2RK, :mod:`dvatool.simulate.kernel`) of the deviations
+from the steady state. The linear part, with the creep law linearised at the operating point
+(its damping r^2 beta / V makes the system stiff when the contact sticks), is integrated exactly
+by a matrix exponential; the creep law's departure from the linearisation and the shaker's load
+variation are the second-order explicit part.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+
+from dvatool.design.absorber import Absorber
+from dvatool.model.wheelset import TWO_PI, TorsionModel
+
+# A creep law: (creepage [-], normal force [N]) -> (F [N], dF/dnu [N], dF/dN [-]), vectorised.
+CreepFunction = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
+
+
+def creep_function(law) -> CreepFunction:
+    """Adapt a :class:`dvatool.wheelrail.creep.CreepLaw` to the ``(F, dF/dnu, dF/dN)`` form."""
+
+    def evaluate(nu: np.ndarray, load: np.ndarray):
+        point = law.evaluate(nu, load)
+        return point.force, point.d_force_d_creepage, point.d_force_d_load
+
+    return evaluate
+
+
+def no_creep(nu: np.ndarray, load: np.ndarray):
+    """A frictionless contact (F = 0): for free-vibration and energy checks."""
+    zero = np.zeros(np.broadcast_shapes(np.shape(nu), np.shape(load)))
+    return zero, zero, zero
+
+
+# --------------------------------------------------------------------------------------------
+# Excitation (shaker force on one axle box)
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SineSweep:
+    """Shaker force ``dN = A sin(phase(t))``, frequency from ``start_hz`` to ``stop_hz``.
+
+    Linear sweep: ``f(t) = f0 + (f1 - f0) t / T``; logarithmic: ``f(t) = f0 (f1/f0)^(t/T)``;
+    the phase is the integral of 2 pi f. Attributes in N, Hz, s.
+    """
+
+    amplitude: float
+    start_hz: float
+    stop_hz: float
+    duration: float
+    spacing: str = "linear"
+
+    def frequency_hz(self, t: np.ndarray) -> np.ndarray:
+        """Instantaneous frequency. [Hz]"""
+        t = np.asarray(t, dtype=float)
+        f0, f1, big_t = self.start_hz, self.stop_hz, self.duration
+        if self.spacing == "log" and f1 != f0:
+            return f0 * (f1 / f0) ** (t / big_t)
+        return f0 + (f1 - f0) * t / big_t
+
+    def force(self, t: np.ndarray) -> np.ndarray:
+        """Shaker force. [N]"""
+        t = np.asarray(t, dtype=float)
+        f0, f1, big_t = self.start_hz, self.stop_hz, self.duration
+        if self.spacing == "log" and f1 != f0:
+            k = np.log(f1 / f0) / big_t
+            phase = TWO_PI * f0 * np.expm1(k * t) / k
+        else:
+            phase = TWO_PI * (f0 * t + 0.5 * (f1 - f0) * t**2 / big_t)
+        return self.amplitude * np.sin(phase)
+
+    def time_at_frequency(self, frequency_hz: float) -> float | None:
+        """When the sweep passes ``frequency_hz`` (None if it never does). [s]"""
+        f0, f1, big_t = self.start_hz, self.stop_hz, self.duration
+        if not min(f0, f1) <= frequency_hz <= max(f0, f1) or f0 == f1:
+            return None
+        if self.spacing == "log":
+            return float(big_t * np.log(frequency_hz / f0) / np.log(f1 / f0))
+        return float(big_t * (frequency_hz - f0) / (f1 - f0))
+
+
+@dataclass(frozen=True)
+class Dwell:
+    """Shaker force ``dN = A sin(2 pi f t)`` for ``duration`` seconds (N, Hz, s)."""
+
+    amplitude: float
+    frequency: float
+    duration: float
+
+    def frequency_hz(self, t: np.ndarray) -> np.ndarray:
+        return np.full(np.shape(t), self.frequency)
+
+    def force(self, t: np.ndarray) -> np.ndarray:
+        return self.amplitude * np.sin(TWO_PI * self.frequency * np.asarray(t, dtype=float))
+
+    def time_at_frequency(self, frequency_hz: float) -> float | None:
+        return 0.5 * self.duration if abs(frequency_hz - self.frequency) < 1e-9 else None
+
+
+@dataclass(frozen=True)
+class LoadSeries:
+    """Shaker force given as a time series (linear interpolation; 0 outside). [s], [N]"""
+
+    times: np.ndarray
+    forces: np.ndarray
+
+    @property
+    def duration(self) -> float:
+        return float(self.times[-1])
+
+    @property
+    def amplitude(self) -> float:
+        return float(np.max(np.abs(self.forces)))
+
+    def frequency_hz(self, t: np.ndarray) -> None:
+        return None
+
+    def force(self, t: np.ndarray) -> np.ndarray:
+        return np.interp(np.asarray(t, dtype=float), self.times, self.forces, left=0.0, right=0.0)
+
+    def time_at_frequency(self, frequency_hz: float) -> float | None:
+        return None
+
+
+Excitation = SineSweep | Dwell | LoadSeries
+
+
+# --------------------------------------------------------------------------------------------
+# The rig model
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Contact:
+    """One wheel-roller contact (SI: m, N)."""
+
+    station: str
+    rolling_radius: float
+    static_load: float
+    shaker: bool = False  # the shaker's force adds to this contact's normal load
+
+
+def rolling_radii(
+    nominal_radius: float, conicity: float, lateral_offset: float
+) -> tuple[float, float]:
+    """Rolling radii of the two wheels ``r0 + gamma y`` and ``r0 - gamma y``. [m]
+
+    The lateral offset y moves the contact outwards on the first wheel (larger radius on a
+    coned tread) and inwards on the second: the difference 2 gamma y imposes the mean torsion.
+    """
+    return nominal_radius + conicity * lateral_offset, nominal_radius - conicity * lateral_offset
+
+
+@dataclass(frozen=True)
+class RigModel:
+    """Second-order rig model ``M x'' + C x' + K x = B^T T`` (module docstring).
+
+    Attributes
+    ----------
+    mass, damping, stiffness : (n, n) matrices of the modal coordinates and absorber rotations.
+        [kg m^2], [N m s/rad], [N m/rad]
+    contact_map : (n_c, n), rotation of each contact's station per unit coordinate. [-]
+    contacts : the contacts.
+    speed : roller surface speed V. [m/s]
+    relaxation_length : L of the first-order creep lag, 0 for none. [m]
+    dof_names : names of the coordinates (``q0``, ``q1``, ..., absorber names).
+    """
+
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    contact_map: np.ndarray
+    contacts: tuple[Contact, ...]
+    speed: float
+    relaxation_length: float = 0.0
+    dof_names: tuple[str, ...] = ()
+    model: TorsionModel | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def n_dof(self) -> int:
+        return self.mass.shape[0]
+
+    @property
+    def radii(self) -> np.ndarray:
+        return np.array([c.rolling_radius for c in self.contacts])
+
+    @property
+    def loads(self) -> np.ndarray:
+        return np.array([c.static_load for c in self.contacts])
+
+    @property
+    def shaker_gain(self) -> np.ndarray:
+        return np.array([1.0 if c.shaker else 0.0 for c in self.contacts])
+
+
+def assemble_rig(
+    model: TorsionModel,
+    absorbers: Sequence[Absorber],
+    contacts: Sequence[Contact],
+    *,
+    speed: float,
+    relaxation_length: float = 0.0,
+    modal_damping: bool = True,
+) -> RigModel:
+    """Mass, damping and stiffness of the wheelset's modes with the absorbers as extra DOFs.
+
+    An absorber (J_a, k_a, c_a) at station d adds the energy ``k_a (theta_a - phi_d . q)^2 / 2``
+    and the matching dissipation (physics.md §2's Kelvin-Voigt absorber, assembled as in
+    :func:`dvatool.model.receptance.assembled_receptance`). A hysteretic loss factor eta cannot be
+    integrated in time; it is replaced by the viscous damping ``eta k_a / omega_a`` it has at
+    the absorber's tuning frequency (physics.md §3).
+
+    Parameters
+    ----------
+    model : the wheelset (modes, shapes at the stations).
+    absorbers : absorbers to attach (may be empty).
+    contacts : wheel-roller contacts at stations of ``model``.
+    speed : roller surface speed V. [m/s]
+    relaxation_length : creep relaxation length (0: quasi-static creep). [m]
+    modal_damping : False drops the wheelset's modal damping (energy checks).
+    """
+    n_m = model.n_modes
+    n = n_m + len(absorbers)
+    mass = np.zeros((n, n))
+    damp = np.zeros((n, n))
+    stiff = np.zeros((n, n))
+    idx = np.arange(n_m)
+    mass[idx, idx] = model.modal_inertias
+    stiff[idx, idx] = model.modal_inertias * model.omega**2
+    if modal_damping:
+        damp[idx, idx] = 2.0 * model.damping_ratios * model.omega * model.modal_inertias
+    for j, a in enumerate(absorbers):
+        col = np.zeros(n)
+        col[:n_m] = -model.shapes[model.station_index(a.station), :]
+        col[n_m + j] = 1.0  # relative rotation theta_a - theta_d = col . x
+        mass[n_m + j, n_m + j] = a.inertia
+        c_a = a.damping
+        if a.loss_factor:
+            c_a += a.loss_factor * a.stiffness / np.sqrt(a.stiffness / a.inertia)
+        stiff += a.stiffness * np.outer(col, col)
+        damp += c_a * np.outer(col, col)
+    cmap = np.zeros((len(contacts), n))
+    for i, c in enumerate(contacts):
+        cmap[i, :n_m] = model.shapes[model.station_index(c.station), :]
+    names = tuple(f"q{int(k)}" for k in model.mode_numbers) + tuple(a.name for a in absorbers)
+    return RigModel(
+        mass=mass,
+        damping=damp,
+        stiffness=stiff,
+        contact_map=cmap,
+        contacts=tuple(contacts),
+        speed=float(speed),
+        relaxation_length=float(relaxation_length),
+        dof_names=names,
+        model=model,
+    )
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """Steady rolling without shaker force: reference speed, creepages, forces, slopes."""
+
+    reference_speed: float  # Omega_ref [rad/s]
+    creepage: np.ndarray  # nu_i [-]
+    force: np.ndarray  # F_i [N]
+    beta: np.ndarray  # dF/dnu [N]
+    alpha: np.ndarray  # dF/dN [-]
+    static_displacement: np.ndarray  # x_ss [rad]
+
+
+def operating_point(rig: RigModel, creep: CreepFunction) -> OperatingPoint:
+    """Steady state: Omega_ref from zero net creep torque on the free (rigid-body) motions, then
+    the static twist ``K x = B^T T`` (least squares along the free motions).
+    """
+    from scipy.linalg import null_space
+    from scipy.optimize import brentq
+
+    v = rig.speed
+    r = rig.radii
+    n0 = rig.loads
+    free = null_space(rig.stiffness)  # rigid-body motions (with the absorbers following)
+    weights = rig.contact_map @ free  # (n_c, n_free)
+
+    def creepage(omega: float) -> np.ndarray:
+        return r * omega / v - 1.0
+
+    def net_torque(omega: float) -> float:
+        f = creep(creepage(omega), n0)[0]
+        return float(np.sum(weights[:, 0] * r * f)) if weights.size else 0.0
+
+    nominal = v / float(np.mean(r))
+    if weights.size:
+        lo, hi = v / r.max(), v / r.min()
+        lo, hi = lo * (1.0 - 1e-9), hi * (1.0 + 1e-9)
+        g_lo, g_hi = net_torque(lo), net_torque(hi)
+        if g_lo == 0.0 or abs(hi - lo) < 1e-12 * hi:
+            omega_ref = lo if g_lo == 0.0 else nominal
+        elif g_lo * g_hi > 0.0:
+            omega_ref = nominal  # no creep torque anywhere (e.g. creep off)
+        else:
+            omega_ref = brentq(net_torque, lo, hi, xtol=1e-14 * hi, rtol=1e-15)
+    else:
+        omega_ref = nominal
+    nu = creepage(omega_ref)
+    f, beta, alpha = (np.asarray(a, dtype=float) for a in creep(nu, n0))
+    torque = rig.contact_map.T @ (-r * f)
+    x_ss = np.linalg.lstsq(rig.stiffness, torque, rcond=None)[0]
+    return OperatingPoint(float(omega_ref), nu, f, beta, alpha, x_ss)
+
+
+# --------------------------------------------------------------------------------------------
+# First-order form and the exponential integrator's matrices
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class StateSpace:
+    """``z' = A z + P u``: z = [x, x', w] (w: creep-force deviations, with relaxation only)."""
+
+    a: np.ndarray
+    p: np.ndarray
+    input_scale: np.ndarray  # u_i = input_scale_i (F(nu, N) - linearisation)
+    velocity_map: np.ndarray  # (n_c, n_z), theta_i' = velocity_map @ z
+
+
+def state_space(rig: RigModel, point: OperatingPoint) -> StateSpace:
+    """Linear part (creep linearised at ``point``) and input matrix of the deviations."""
+    n = rig.n_dof
+    nc = len(rig.contacts)
+    r = rig.radii
+    v = rig.speed
+    minv = np.diag(1.0 / np.diag(rig.mass))
+    b = rig.contact_map
+    relax = rig.relaxation_length > 0.0
+    nz = 2 * n + (nc if relax else 0)
+    a = np.zeros((nz, nz))
+    p = np.zeros((nz, nc))
+    a[:n, n : 2 * n] = np.eye(n)
+    a[n : 2 * n, :n] = -minv @ rig.stiffness
+    velocity_map = np.zeros((nc, nz))
+    velocity_map[:, n : 2 * n] = b
+    if not relax:
+        creep_damping = b.T @ np.diag(r**2 * point.beta / v) @ b
+        a[n : 2 * n, n : 2 * n] = -minv @ (rig.damping + creep_damping)
+        p[n : 2 * n, :] = minv @ b.T  # u = torque deviation beyond the linearisation
+        scale = -r
+    else:
+        rate = v / rig.relaxation_length
+        a[n : 2 * n, n : 2 * n] = -minv @ rig.damping
+        a[n : 2 * n, 2 * n :] = -minv @ b.T @ np.diag(r)
+        a[2 * n :, n : 2 * n] = rate * np.diag(point.beta * r / v) @ b
+        a[2 * n :, 2 * n :] = -rate * np.eye(nc)
+        p[2 * n :, :] = np.eye(nc)
+        scale = np.full(nc, rate)
+    return StateSpace(a, p, np.asarray(scale, dtype=float), velocity_map)
+
+
+def etd_matrices(a: np.ndarray, p: np.ndarray, h: float) -> tuple[np.ndarray, ...]:
+    """``exp(A h)``, ``h phi_1(A h) P`` and ``h phi_2(A h) P`` from one matrix exponential.
+
+    The exponential of the block matrix [[A h, P h, 0], [0, 0, I], [0, 0, 0]] holds them in its
+    first block row (Van Loan 1978; valid for singular A, e.g. the rigid-body mode).
+    """
+    from scipy.linalg import expm
+
+    nz, nu = p.shape
+    big = np.zeros((nz + 2 * nu, nz + 2 * nu))
+    big[:nz, :nz] = a * h
+    big[:nz, nz : nz + nu] = p * h
+    big[nz : nz + nu, nz + nu :] = np.eye(nu)
+    e = expm(big)
+    return e[:nz, :nz], e[:nz, nz : nz + nu], e[:nz, nz + nu :]
+
+
+# --------------------------------------------------------------------------------------------
+# Creep table for the kernel
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CreepTable:
+    """F and dF/dnu of one contact on a grid: uniform in creepage, uniform in load."""
+
+    nu0: float
+    dnu: float
+    load0: float
+    dload: float
+    force: np.ndarray  # (n_load, n_nu) [N]
+    slope: np.ndarray  # (n_load, n_nu) [N]
+
+    def evaluate(self, nu: np.ndarray, load: np.ndarray) -> np.ndarray:
+        """Vectorised version of the kernel's interpolation (for checks). [N]"""
+        from dvatool.simulate.kernel import _table_force
+
+        fun = getattr(_table_force, "py_func", _table_force)
+        nu, load = np.broadcast_arrays(np.asarray(nu, float), np.asarray(load, float))
+        return np.array(
+            [
+                fun(x, n, self.nu0, self.dnu, self.load0, self.dload, self.force, self.slope)
+                for x, n in zip(nu.ravel(), load.ravel(), strict=True)
+            ]
+        ).reshape(nu.shape)
+
+
+def creep_table(
+    creep: CreepFunction,
+    nu_range: tuple[float, float],
+    load_range: tuple[float, float],
+    *,
+    nu_points: int = 40001,
+    load_points: int = 9,
+) -> CreepTable:
+    """Tabulate a creep law for the kernel (cubic Hermite in nu: error ~ dnu^4 F'''' / 384)."""
+    nu = np.linspace(*nu_range, nu_points)
+    lo, hi = load_range
+    if hi <= lo:
+        hi = lo * (1.0 + 1e-6) + 1e-9
+    loads = np.linspace(lo, hi, load_points)
+    f, slope, _ = creep(nu[None, :], loads[:, None])
+    return CreepTable(
+        float(nu[0]),
+        float(nu[1] - nu[0]),
+        float(loads[0]),
+        float(loads[1] - loads[0]),
+        np.ascontiguousarray(np.broadcast_to(f, (load_points, nu_points)), dtype=float),
+        np.ascontiguousarray(np.broadcast_to(slope, (load_points, nu_points)), dtype=float),
+    )
+
+
+class KernelParams(NamedTuple):
+    velocity_map: np.ndarray
+    creepage: np.ndarray
+    radius: np.ndarray
+    speed: float
+    load: np.ndarray
+    shaker_gain: np.ndarray
+    nu0: float
+    dnu: float
+    load0: np.ndarray
+    dload: np.ndarray
+    force: np.ndarray  # (n_c, n_load, n_nu)
+    slope: np.ndarray
+    force_ss: np.ndarray
+    beta: np.ndarray
+    input_scale: np.ndarray
+
+
+# --------------------------------------------------------------------------------------------
+# Simulation
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TimeHistory:
+    """A simulated record (SI units; angular velocities are deviations from Omega_ref).
+
+    Attributes
+    ----------
+    time : (n_t,) [s]
+    state : (n_t, n_z) deviations z = [x, x', w] from the steady state.
+    shaker_force : (n_t,) [N]
+    wheel_velocity : (n_t, n_c) rotational velocity of each contact's station. [rad/s]
+    creepage : (n_t, n_c) [-]
+    creep_force : (n_t, n_c) [N]
+    normal_force : (n_t, n_c) [N]
+    """
+
+    time: np.ndarray
+    state: np.ndarray
+    shaker_force: np.ndarray
+    wheel_velocity: np.ndarray
+    creepage: np.ndarray
+    creep_force: np.ndarray
+    normal_force: np.ndarray
+    reference_speed: float
+    time_step: float
+    steps: int
+    stations: tuple[str, ...]
+    out_of_table: bool = False
+
+    @property
+    def sample_rate(self) -> float:
+        return 1.0 / float(self.time[1] - self.time[0])
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """A rig model ready to integrate: operating point, ETD matrices, creep table."""
+
+    rig: RigModel
+    creep: CreepFunction
+    point: OperatingPoint
+    space: StateSpace
+    time_step: float
+
+    def run(
+        self,
+        excitation: Excitation,
+        *,
+        duration: float | None = None,
+        output_stride: int = 1,
+        initial_state: np.ndarray | None = None,
+        progress: Callable[[float], None] | None = None,
+        chunk_steps: int = 20000,
+    ) -> TimeHistory:
+        """Integrate from the steady state (or ``initial_state``) over ``duration`` seconds."""
+        from dvatool.simulate.kernel import run_steps
+
+        h = self.time_step
+        big_t = excitation.duration if duration is None else duration
+        n_steps = max(int(round(big_t / h)), 1)
+        n_steps = int(np.ceil(n_steps / output_stride)) * output_stride
+        t_all = np.arange(n_steps + 1) * h
+        shaker = np.ascontiguousarray(excitation.force(t_all), dtype=float)
+        rig, point, space = self.rig, self.point, self.space
+        nz = space.a.shape[0]
+        loads = rig.loads[None, :] + rig.shaker_gain[None, :] * shaker[:, None]
+        table = self._table(point, loads)
+        phi, p1, p2 = etd_matrices(space.a, space.p, h)
+        params = KernelParams(
+            velocity_map=np.ascontiguousarray(space.velocity_map),
+            creepage=point.creepage,
+            radius=rig.radii,
+            speed=rig.speed,
+            load=rig.loads,
+            shaker_gain=rig.shaker_gain,
+            nu0=table[0].nu0,
+            dnu=table[0].dnu,
+            load0=np.array([t.load0 for t in table]),
+            dload=np.array([t.dload for t in table]),
+            force=np.ascontiguousarray(np.stack([t.force for t in table])),
+            slope=np.ascontiguousarray(np.stack([t.slope for t in table])),
+            force_ss=point.force,
+            beta=point.beta,
+            input_scale=space.input_scale,
+        )
+        z = np.zeros(nz) if initial_state is None else np.array(initial_state, dtype=float)
+        n_out = n_steps // output_stride + 1
+        out = np.empty((n_out, nz))
+        chunk = max(chunk_steps // output_stride, 1) * output_stride
+        row = 0
+        k = 0
+        phi, p1, p2 = (np.ascontiguousarray(m) for m in (phi, p1, p2))
+        while k < n_steps:
+            m = min(chunk, n_steps - k)
+            buf = np.empty((m // output_stride + 1, nz))
+            z = run_steps(z, shaker[k : k + m + 1], output_stride, buf, phi, p1, p2, params)
+            if row == 0:
+                out[0] = buf[0]
+            out[row + 1 : row + 1 + m // output_stride] = buf[1:]
+            row += m // output_stride
+            k += m
+            if progress is not None:
+                progress(k / n_steps)
+        return self._history(t_all[::output_stride], out, shaker[::output_stride], n_steps)
+
+    def _table(self, point: OperatingPoint, loads: np.ndarray) -> list[CreepTable]:
+        nu = point.creepage
+        span = max(0.05, 4.0 * float(np.max(np.abs(nu))))
+        lo, hi = float(nu.min()) - span, float(nu.max()) + span
+        out = []
+        for i in range(len(self.rig.contacts)):
+            n_lo, n_hi = float(loads[:, i].min()), float(loads[:, i].max())
+            pad = 0.02 * max(n_hi - n_lo, 1e-3 * abs(n_hi))
+            out.append(creep_table(self.creep, (lo, hi), (n_lo - pad, n_hi + pad)))
+        return out
+
+    def _history(self, t: np.ndarray, z: np.ndarray, shaker: np.ndarray, steps: int) -> TimeHistory:
+        rig, point, space = self.rig, self.point, self.space
+        vel = z @ space.velocity_map.T
+        nu = point.creepage[None, :] + rig.radii[None, :] * vel / rig.speed
+        loads = rig.loads[None, :] + rig.shaker_gain[None, :] * shaker[:, None]
+        if rig.relaxation_length > 0.0:
+            force = point.force[None, :] + z[:, 2 * rig.n_dof :]
+        else:
+            force = np.asarray(self.creep(nu, loads)[0], dtype=float)
+        span = max(0.05, 4.0 * float(np.max(np.abs(point.creepage))))
+        outside = bool(
+            np.any(nu < point.creepage.min() - span) or np.any(nu > point.creepage.max() + span)
+        )
+        return TimeHistory(
+            time=t,
+            state=z,
+            shaker_force=shaker,
+            wheel_velocity=vel,
+            creepage=nu,
+            creep_force=force,
+            normal_force=loads,
+            reference_speed=point.reference_speed,
+            time_step=self.time_step,
+            steps=steps,
+            stations=tuple(c.station for c in rig.contacts),
+            out_of_table=outside,
+        )
+
+    def rhs(self, excitation: Excitation) -> Callable[[float, np.ndarray], np.ndarray]:
+        """Right-hand side of the same model with the exact creep law (for solve_ivp checks)."""
+        rig, point = self.rig, self.point
+        n = rig.n_dof
+        r, v = rig.radii, rig.speed
+        minv = 1.0 / np.diag(rig.mass)
+        b = rig.contact_map
+        relax = rig.relaxation_length > 0.0
+
+        def fun(t: float, z: np.ndarray) -> np.ndarray:
+            x, xd = z[:n], z[n : 2 * n]
+            vel = b @ xd
+            nu = point.creepage + r * vel / v
+            load = rig.loads + rig.shaker_gain * float(excitation.force(t))
+            f_ss = np.asarray(self.creep(nu, load)[0], dtype=float)
+            f = point.force + z[2 * n :] if relax else f_ss
+            torque = b.T @ (-r * (f - point.force))
+            acc = minv * (-rig.stiffness @ x - rig.damping @ xd + torque)
+            out = [xd, acc]
+            if relax:
+                out.append(v / rig.relaxation_length * (f_ss - f))
+            return np.concatenate(out)
+
+        return fun
+
+    def jacobian(self, excitation: Excitation) -> Callable[[float, np.ndarray], np.ndarray]:
+        """Jacobian of :meth:`rhs` (the linear part with the local creep slope beta(nu))."""
+        rig, point, space = self.rig, self.point, self.space
+        r, v = rig.radii, rig.speed
+
+        def jac(t: float, z: np.ndarray) -> np.ndarray:
+            vel = space.velocity_map @ z
+            nu = point.creepage + r * vel / v
+            load = rig.loads + rig.shaker_gain * float(excitation.force(t))
+            slope = np.asarray(self.creep(nu, load)[1], dtype=float) - point.beta
+            du = space.input_scale * slope * r / v
+            return space.a + space.p @ (du[:, None] * space.velocity_map)
+
+        return jac
+
+    def radau_reference(self, excitation: Excitation, t_eval: np.ndarray) -> np.ndarray:
+        """Reference solution by ``scipy.integrate.solve_ivp`` (Radau, rtol 1e-7, atol 1e-12,
+        analytic Jacobian) from rest: the state at ``t_eval`` [s], shape (n_state, n_t)."""
+        from scipy.integrate import solve_ivp
+
+        ref = solve_ivp(
+            self.rhs(excitation),
+            (0.0, float(t_eval[-1])),
+            np.zeros(self.space.a.shape[0]),
+            method="Radau",
+            rtol=1e-7,
+            atol=1e-12,
+            t_eval=t_eval,
+            jac=self.jacobian(excitation),
+        )
+        if not ref.success:
+            raise FloatingPointError(f"Radau reference failed: {ref.message}")
+        return ref.y
+
+
+def prepare(rig: RigModel, creep: CreepFunction, *, time_step: float = 5.0e-5) -> Simulation:
+    """Operating point, linearised state space and the integrator's step for ``rig``."""
+    point = operating_point(rig, creep)
+    return Simulation(rig, creep, point, state_space(rig, point), float(time_step))
+
+
+def mechanical_energy(rig: RigModel, state: np.ndarray) -> np.ndarray:
+    """Kinetic plus strain energy of the deviations ``x, x'`` (rows of ``state``). [J]"""
+    n = rig.n_dof
+    x, xd = state[..., :n], state[..., n : 2 * n]
+    kin = 0.5 * np.einsum("...i,ij,...j->...", xd, rig.mass, xd)
+    pot = 0.5 * np.einsum("...i,ij,...j->...", x, rig.stiffness, x)
+    return kin + pot
+
+
+# --------------------------------------------------------------------------------------------
+# The linear frequency-domain prediction (for checks and small excitations)
+# --------------------------------------------------------------------------------------------
+
+
+def linear_velocity_response(
+    model: TorsionModel,
+    absorbers: Sequence[Absorber],
+    contacts: Sequence[Contact],
+    point: OperatingPoint,
+    omega: np.ndarray,
+    *,
+    speed: float,
+    relaxation_length: float = 0.0,
+) -> np.ndarray:
+    """Rotational velocity of each contact station per newton of shaker force. [rad/(s N)]
+
+    Linearised creep at the operating point, ``dF = (alpha dN + beta dnu) / (1 + j omega L/V)``,
+    ``dnu = r j omega dtheta / V``, closed around the core's rotational receptance H between the
+    contact stations with the absorbers coupled (:func:`dvatool.model.receptance.coupled_receptance`):
+
+        (I + (j omega / V) H R B R / (1 + j omega L / V)) dtheta = -H R alpha s / (1 + ...)
+
+    Returns
+    -------
+    ndarray (n_freq, n_c), complex.
+    """
+    from dvatool.model.receptance import coupled_receptance
+
+    st = [model.station_index(c.station) for c in contacts]
+    d = [model.station_index(a.station) for a in absorbers]
+    ja = np.array([a.inertia for a in absorbers])
+    ka = np.array([a.stiffness for a in absorbers])
+    ca = np.array([a.damping for a in absorbers])
+    eta = np.array([a.loss_factor for a in absorbers])
+    omega = np.asarray(omega, dtype=float)
+    h = coupled_receptance(model, omega, st, st, d, ja, ka, ca, eta)  # (n_f, n_c, n_c)
+    r = np.array([c.rolling_radius for c in contacts])
+    s = np.array([1.0 if c.shaker else 0.0 for c in contacts])
+    lag = 1.0 + 1j * omega * relaxation_length / speed
+    jw = 1j * omega
+    eye = np.eye(len(contacts))
+    loop = eye + (jw / (speed * lag))[:, None, None] * (h * (r * point.beta * r)[None, None, :])
+    rhs = -(h @ (r * point.alpha * s)) / lag[:, None]
+    theta = np.linalg.solve(loop, rhs[..., None])[..., 0]
+    return jw[:, None] * theta

@@ -1,0 +1,513 @@
+"""``dvatool simulate``: from a config to the rig runs without/with absorbers and their analysis.
+
+The physics and the integrator are in :mod:`dvatool.simulate.model`; this module wires the ``[rig]``
+and ``[creep]`` sections to them, analyses the records (seed Figure 15 quantities) and holds the
+report (``payload()`` / ``tables()``).
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from dvatool.config import Config, ConfigError, CreepSpec, Problem
+from dvatool.design.absorber import Absorber
+from dvatool.io.render import Column, Table
+from dvatool.model.wheelset import TorsionModel
+from dvatool.simulate.model import (
+    Contact,
+    Dwell,
+    Excitation,
+    LoadSeries,
+    Simulation,
+    SineSweep,
+    TimeHistory,
+    assemble_rig,
+    creep_function,
+    prepare,
+    rolling_radii,
+)
+
+# --------------------------------------------------------------------------------------------
+# Config -> model
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RigSetup:
+    """Everything a run needs, built from a validated config."""
+
+    model: TorsionModel
+    absorbers: list[Absorber]
+    contacts: list[Contact]
+    measurement: int  # index of the contact whose wheel velocity is "measured"
+    shaker: int  # index of the contact with the shaker
+    excitation: Excitation
+    speed: float
+    relaxation_length: float
+    time_step: float
+    output_stride: int
+    creep: Any  # CreepFunction
+    lateral_offset: float
+    warnings: list[str] = field(default_factory=list)
+
+
+def read_load_series(path: Path, file: str) -> LoadSeries:
+    """A CSV of ``time_s,force_n`` rows (a header line is allowed). Bad rows: ConfigError."""
+    where = "rig.excitation.file"
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(file, [Problem(where, f"cannot read {path} ({exc.strerror})")]) from None
+    times, forces = [], []
+    for n, row in enumerate(csv.reader(text.splitlines()), start=1):
+        if not row or not "".join(row).strip():
+            continue
+        try:
+            t, f = float(row[0]), float(row[1])
+        except (ValueError, IndexError):
+            if n == 1:
+                continue  # header
+            raise ConfigError(
+                file, [Problem(where, f"{path}: line {n}: expected two numbers (got {row})")]
+            ) from None
+        times.append(t)
+        forces.append(f)
+    t_arr, f_arr = np.array(times), np.array(forces)
+    problems = []
+    if t_arr.size < 2:
+        problems.append(Problem(where, f"{path}: needs at least two rows"))
+    elif not (np.all(np.isfinite(t_arr)) and np.all(np.isfinite(f_arr))):
+        problems.append(Problem(where, f"{path}: values must be finite"))
+    elif np.any(np.diff(t_arr) <= 0.0) or t_arr[0] < 0.0:
+        problems.append(Problem(where, f"{path}: times must start at >= 0 and increase"))
+    if problems:
+        raise ConfigError(file, problems)
+    return LoadSeries(t_arr, f_arr)
+
+
+def rig_setup(config: Config, file: str = "<config>") -> RigSetup:
+    """Model, absorbers, contacts, excitation and creep law of a config with a ``[rig]``."""
+    from dvatool.design.run import build_model, design_absorbers
+    from dvatool.wheelrail.creep import creep_law_from_spec
+
+    rig = config.rig
+    if rig is None:
+        raise ConfigError(file, [Problem("rig", "missing: dvatool simulate needs a [rig] table")])
+    model = build_model(config)
+    absorbers, warnings = design_absorbers(config, model, file)
+    stations = [s for s in model.stations if s.lower().startswith("wheel")]
+    names = list(rig.contact_stations) if rig.contact_stations else stations[:2]
+    shaker = names.index(rig.shaker_station) if rig.shaker_station else 1
+    if rig.measurement_station:
+        measurement = names.index(rig.measurement_station)
+    else:
+        measurement = 1 - shaker
+    r0 = config.wheelset.rolling_radius
+    y = 0.0
+    if rig.lateral_offset is not None:
+        y = rig.lateral_offset
+    elif rig.lateral_force is not None and rig.lateral_stiffness:
+        y = rig.lateral_force / rig.lateral_stiffness
+    radii = rig.rolling_radii or rolling_radii(r0, rig.conicity, y)
+    loads = rig.wheel_loads or (rig.wheel_load, rig.wheel_load)
+    contacts = [
+        Contact(name, float(radii[i]), float(loads[i]), shaker=(i == shaker))
+        for i, name in enumerate(names)
+    ]
+    ex = rig.excitation
+    if ex.kind == "sweep":
+        excitation: Excitation = SineSweep(
+            ex.amplitude,
+            ex.start_frequency_hz,
+            ex.stop_frequency_hz,
+            ex.duration or 20.0,
+            ex.spacing,
+        )
+    elif ex.kind == "dwell":
+        excitation = Dwell(ex.amplitude, float(ex.frequency_hz), ex.duration or 1.0)
+    else:
+        path = Path(ex.file)
+        if not path.is_absolute():
+            path = Path(file).parent / path
+        excitation = read_load_series(path, file)
+        if np.max(np.abs(excitation.forces)) >= min(loads):
+            raise ConfigError(
+                file,
+                [Problem("rig.excitation.file", f"{path}: |force| reaches the wheel load (lift)")],
+            )
+    spec = config.creep or CreepSpec()
+    law = creep_law_from_spec(
+        spec,
+        creep_coefficient=rig.creep_coefficient,
+        reference_load=rig.wheel_load,
+        speed=rig.speed,
+    )
+    stride = max(int(round(1.0 / (rig.solver.output_rate_hz * rig.solver.time_step))), 1)
+    return RigSetup(
+        model=model,
+        absorbers=absorbers,
+        contacts=contacts,
+        measurement=measurement,
+        shaker=shaker,
+        excitation=excitation,
+        speed=rig.speed,
+        relaxation_length=rig.relaxation_length,
+        time_step=rig.solver.time_step,
+        output_stride=stride,
+        creep=creep_function(law),
+        lateral_offset=float(y),
+        warnings=warnings,
+    )
+
+
+def simulation(setup: RigSetup, *, with_absorbers: bool) -> Simulation:
+    rig = assemble_rig(
+        setup.model,
+        setup.absorbers if with_absorbers else [],
+        setup.contacts,
+        speed=setup.speed,
+        relaxation_length=setup.relaxation_length,
+    )
+    return prepare(rig, setup.creep, time_step=setup.time_step)
+
+
+# --------------------------------------------------------------------------------------------
+# Analysis (seed Figure 15)
+# --------------------------------------------------------------------------------------------
+
+
+def amplitude_spectrum(signal: np.ndarray, sample_rate: float) -> tuple[np.ndarray, np.ndarray]:
+    """Fourier transform magnitude ``|X(f)| = |sum x e^{-j 2 pi f t}| dt`` of the fluctuation
+    (mean removed). [Hz], [unit of x / Hz]"""
+    x = np.asarray(signal, dtype=float)
+    x = x - x.mean()
+    spec = np.abs(np.fft.rfft(x)) / sample_rate
+    return np.fft.rfftfreq(x.size, 1.0 / sample_rate), spec
+
+
+def band_peak(
+    frequency: np.ndarray, spectrum: np.ndarray, band: tuple[float, float]
+) -> tuple[float, float]:
+    """Largest value of a spectrum in a band and its frequency. [unit], [Hz]"""
+    sel = (frequency >= band[0]) & (frequency <= band[1])
+    i = int(np.argmax(spectrum[sel]))
+    return float(spectrum[sel][i]), float(frequency[sel][i])
+
+
+def loop_area(x: np.ndarray, y: np.ndarray) -> float:
+    """Area enclosed by a closed path, per loop: |shoelace sum| (trapezoid rule). [x * y]"""
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    return float(abs(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)) / 2.0)
+
+
+def cycle_window(
+    history: TimeHistory, centre: float, frequency_hz: float, cycles: int = 10
+) -> slice:
+    """Samples covering ``cycles`` whole periods centred on ``centre`` (clipped to the record)."""
+    fs = history.sample_rate
+    n = max(int(round(cycles * fs / frequency_hz)), 2)
+    start = int(round(centre * fs)) - n // 2
+    start = min(max(start, 0), max(history.time.size - n - 1, 0))
+    return slice(start, start + n + 1)
+
+
+def limit_cycle_area(
+    history: TimeHistory, contact: int, centre: float, frequency_hz: float, cycles: int = 10
+) -> float:
+    """Mean area of one creepage-creep force cycle around ``centre`` (seed Fig. 15b). [N]
+
+    The loops of ``cycles`` periods are summed by the shoelace formula and divided by their
+    number; with a slowly varying sweep the path closes to within the drift of one period.
+    """
+    win = cycle_window(history, centre, frequency_hz, cycles)
+    nu = history.creepage[win, contact]
+    f = history.creep_force[win, contact]
+    return loop_area(nu - nu.mean(), f - f.mean()) / cycles
+
+
+def envelope_peak_time(signal: np.ndarray, sample_rate: float, window_s: float) -> float:
+    """Time at which the moving RMS of the fluctuation peaks. [s]"""
+    x = np.asarray(signal, float)
+    x = x - x.mean()
+    n = max(int(round(window_s * sample_rate)), 1)
+    power = np.convolve(x**2, np.ones(n) / n, mode="same")
+    return float(np.argmax(power) / sample_rate)
+
+
+@dataclass(frozen=True)
+class CaseResult:
+    """One run (without or with absorbers) and its Figure 15 quantities."""
+
+    label: str
+    simulation: Simulation
+    history: TimeHistory
+    frequency: np.ndarray  # [Hz]
+    velocity_spectrum: np.ndarray  # |FFT| of the measured wheel velocity [(rad/s)/Hz]
+    peak: float
+    peak_frequency_hz: float
+    limit_cycle_area: float | None  # [N]
+    creepage_peak_frequency_hz: float | None
+    creepage_peak_time: float
+
+
+def _band(ex: Excitation, first_torsion_hz: float) -> tuple[float, float]:
+    """Frequency band of the spectrum peaks: the sweep's, around a dwell, or around f_1. [Hz]"""
+    if isinstance(ex, SineSweep):
+        return (min(ex.start_hz, ex.stop_hz), max(ex.start_hz, ex.stop_hz))
+    if isinstance(ex, Dwell):
+        return (0.5 * ex.frequency, 1.5 * ex.frequency)
+    return (0.5 * first_torsion_hz, 2.0 * first_torsion_hz)
+
+
+def analyse(
+    label: str,
+    sim: Simulation,
+    history: TimeHistory,
+    setup: RigSetup,
+    first_torsion_hz: float,
+) -> CaseResult:
+    fs = history.sample_rate
+    ex = setup.excitation
+    f, spec = amplitude_spectrum(history.wheel_velocity[:, setup.measurement], fs)
+    band = _band(ex, first_torsion_hz)
+    peak, peak_f = band_peak(f, spec, band)
+    nu = history.creepage[:, setup.shaker]
+    window = 10.0 / max(first_torsion_hz, 1.0)
+    t_peak = envelope_peak_time(nu, fs, window)
+    freq_at = ex.frequency_hz(np.array([t_peak]))
+    if freq_at is not None:
+        creep_f = float(freq_at[0])
+    else:
+        creep_f = band_peak(*amplitude_spectrum(nu, fs), band)[1]
+    centre = ex.time_at_frequency(first_torsion_hz)
+    if isinstance(ex, Dwell):
+        centre, cycle_f = 0.8 * ex.duration, ex.frequency
+    else:
+        cycle_f = first_torsion_hz
+    area = (
+        None
+        if centre is None
+        else limit_cycle_area(history, setup.shaker, centre, cycle_f, cycles=10)
+    )
+    return CaseResult(label, sim, history, f, spec, peak, peak_f, area, creep_f, t_peak)
+
+
+def first_torsion_frequency(model: TorsionModel) -> float:
+    return float(model.frequencies_hz[model.mode_position(1)])
+
+
+def run_cases(
+    setup: RigSetup,
+    which: str = "both",
+    *,
+    progress: Callable[[str, float], None] | None = None,
+) -> list[CaseResult]:
+    """Run without and/or with absorbers (``which``: both | off | on) and analyse each run."""
+    f1 = first_torsion_frequency(setup.model)
+    plan = {"both": [False, True], "off": [False], "on": [True]}[which]
+    out = []
+    for with_abs in plan:
+        label = "with absorber" if with_abs else "without absorber"
+        sim = simulation(setup, with_absorbers=with_abs)
+        cb = None if progress is None else (lambda x, lab=label: progress(lab, x))
+        hist = sim.run(setup.excitation, output_stride=setup.output_stride, progress=cb)
+        out.append(analyse(label, sim, hist, setup, f1))
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Report
+# --------------------------------------------------------------------------------------------
+
+
+CASE_COLUMNS = [
+    Column("case", "case", "s"),
+    Column("reference_speed", "Ω_ref [rad/s]", ".6g"),
+    Column("creepage_shaker", "ν shaker [-]", ".4g"),
+    Column("creepage_other", "ν other [-]", ".4g"),
+    Column("peak", "velocity peak [(rad/s)/Hz]", ".5g"),
+    Column("peak_frequency_hz", "at [Hz]", ".5g"),
+    Column("limit_cycle_area", "loop area [N]", ".5g"),
+    Column("creepage_peak_frequency_hz", "ν peak at [Hz]", ".5g"),
+]
+SUMMARY_COLUMNS = [
+    Column("quantity", "quantity", "s"),
+    Column("value", "value", ".4g"),
+    Column("note", "note", "s"),
+]
+
+
+@dataclass(frozen=True)
+class SimulateReport:
+    """``dvatool simulate``: Figure 15 quantities without/with absorbers."""
+
+    name: str
+    setup: RigSetup
+    cases: list[CaseResult]
+    wall_time: float = 0.0
+
+    def _case(self, label: str) -> CaseResult | None:
+        return next((c for c in self.cases if c.label == label), None)
+
+    def case_records(self) -> list[dict[str, Any]]:
+        out = []
+        for c in self.cases:
+            nu = c.simulation.point.creepage
+            out.append(
+                {
+                    "case": c.label,
+                    "reference_speed": c.simulation.point.reference_speed,
+                    "creepage_shaker": float(nu[self.setup.shaker]),
+                    "creepage_other": float(nu[1 - self.setup.shaker]),
+                    "creep_slope": [float(b) for b in c.simulation.point.beta],
+                    "peak": c.peak,
+                    "peak_frequency_hz": c.peak_frequency_hz,
+                    "limit_cycle_area": c.limit_cycle_area,
+                    "creepage_peak_frequency_hz": c.creepage_peak_frequency_hz,
+                    "steps": c.history.steps,
+                    "time_step": c.history.time_step,
+                }
+            )
+        return out
+
+    def summary(self) -> dict[str, Any]:
+        off = self._case("without absorber")
+        on = self._case("with absorber")
+        ratio = off.peak / on.peak if off and on else None
+        area = (
+            off.limit_cycle_area / on.limit_cycle_area
+            if off and on and off.limit_cycle_area and on.limit_cycle_area
+            else None
+        )
+        first = off or on
+        linear = self.linear_peak_ratio() if off and on else None
+        return {
+            "peak_without": off.peak if off else None,
+            "peak_with": on.peak if on else None,
+            "peak_ratio": ratio,
+            "limit_cycle_area_without": off.limit_cycle_area if off else None,
+            "limit_cycle_area_with": on.limit_cycle_area if on else None,
+            "limit_cycle_area_ratio": area,
+            "creepage_peak_frequency_hz": first.creepage_peak_frequency_hz if first else None,
+            "linear_peak_ratio": linear,
+        }
+
+    def linear_peak_ratio(self, points: int = 4001) -> float:
+        """Peak ratio of the linear frequency-domain model at the same operating point.
+
+        :func:`dvatool.simulate.model.linear_velocity_response` (creep linearised, closed around the
+        core's receptance), peaks of the measured wheel's velocity over the excitation band
+        (for a dwell: at its frequency).
+        """
+        from dvatool.simulate.model import linear_velocity_response
+
+        s = self.setup
+        band = _band(s.excitation, first_torsion_frequency(s.model))
+        omega = 2.0 * np.pi * np.linspace(band[0], band[1], points)
+        if isinstance(s.excitation, Dwell):  # the response at the dwell frequency
+            omega = np.array([2.0 * np.pi * s.excitation.frequency])
+        peaks = []
+        for c, absorbers in zip(self.cases, ([], s.absorbers), strict=True):
+            v = linear_velocity_response(
+                s.model,
+                absorbers,
+                s.contacts,
+                c.simulation.point,
+                omega,
+                speed=s.speed,
+                relaxation_length=s.relaxation_length,
+            )
+            peaks.append(float(np.abs(v[:, s.measurement]).max()))
+        return peaks[0] / peaks[1]
+
+    def payload(self) -> dict[str, Any]:
+        s = self.setup
+        return {
+            **self.summary(),
+            "name": self.name,
+            "first_torsion_frequency_hz": first_torsion_frequency(s.model),
+            "speed": s.speed,
+            "rolling_radii": [c.rolling_radius for c in s.contacts],
+            "lateral_offset": s.lateral_offset,
+            "contacts": [c.station for c in s.contacts],
+            "shaker_station": s.contacts[s.shaker].station,
+            "measurement_station": s.contacts[s.measurement].station,
+            "absorbers": [a.name for a in s.absorbers],
+            "cases": self.case_records(),
+            "wall_time_s": self.wall_time,
+        }
+
+    def tables(self) -> list[Table]:
+        s = self.summary()
+        rows = [
+            {
+                "quantity": "peak ratio without/with",
+                "value": s["peak_ratio"],
+                "note": "rotational-velocity spectrum peak (seed Fig. 15c-d: a little less than 2)",
+            },
+            {
+                "quantity": "limit-cycle area ratio without/with",
+                "value": s["limit_cycle_area_ratio"],
+                "note": "creepage-creep force loop at the first torsion frequency (Fig. 15b)",
+            },
+            {
+                "quantity": "linear-theory peak ratio",
+                "value": s["linear_peak_ratio"],
+                "note": "same operating point, creep linearised (frequency domain)",
+            },
+            {
+                "quantity": "creepage peak frequency [Hz]",
+                "value": s["creepage_peak_frequency_hz"],
+                "note": "excitation frequency at the creepage envelope's maximum (Fig. 15a)",
+            },
+        ]
+        st = self.setup
+        notes = [
+            f"velocity measured at {st.contacts[st.measurement].station}, shaker at "
+            f"{st.contacts[st.shaker].station}; Ω_ref = steady rolling speed; ν = steady "
+            "creepages; velocity peak = peak of |FFT| of the measured wheel's velocity; loop "
+            "area = creepage-creep force cycle at the first torsion frequency"
+        ]
+        return [
+            Table("Roller-rig runs", CASE_COLUMNS, self.case_records(), name="cases", notes=notes),
+            Table("Figure 15 summary", SUMMARY_COLUMNS, rows, name="summary"),
+        ]
+
+
+def history_arrays(case: CaseResult) -> dict[str, np.ndarray]:
+    """Columns of a time-history file (docs/simulate.md)."""
+    h = case.history
+    out = {"time_s": h.time, "shaker_force_n": h.shaker_force}
+    for i, st in enumerate(h.stations):
+        out[f"velocity_{st}_rad_s"] = h.wheel_velocity[:, i]
+        out[f"creepage_{st}"] = h.creepage[:, i]
+        out[f"creep_force_{st}_n"] = h.creep_force[:, i]
+        out[f"normal_force_{st}_n"] = h.normal_force[:, i]
+    return out
+
+
+def history_csv(case: CaseResult) -> str:
+    cols = history_arrays(case)
+    import io
+
+    buf = io.StringIO()
+    names = list(cols)
+    buf.write(",".join(names) + "\n")
+    data = np.column_stack([cols[n] for n in names])
+    np.savetxt(buf, data, delimiter=",", fmt="%.9g")
+    return buf.getvalue()
+
+
+def history_npz(case: CaseResult) -> bytes:
+    import io
+
+    buf = io.BytesIO()
+    np.savez_compressed(buf, **history_arrays(case))
+    return buf.getvalue()
