@@ -95,7 +95,8 @@ def plain_loop(paths: list[Path], out: Path) -> tuple[float, float]:
     from dvatool.config import load_config
     from dvatool.design.report import DesignReport
     from dvatool.design.run import run_design
-    from dvatool.io.render import atomic_write_text, tables_to_csv, to_json
+    from dvatool.io.files import atomic_write_text
+    from dvatool.io.render import tables_to_csv, to_json
 
     run_design(load_config(paths[0]))  # imports and first-call costs outside the timing
     t0, c0 = time.perf_counter(), time.process_time()

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from dvatool.io.render import atomic_write_text
+from dvatool.io.files import atomic_write_text
 
 Status = Literal["pass", "fail", "error"]
 EXIT_CODES = {"pass": 0, "fail": 1, "error": 2}

@@ -11,7 +11,8 @@ import typer
 from rich.console import Console
 
 from dvatool.config import Config, ConfigError, load_config
-from dvatool.io.render import OutputFormat, atomic_write_text, emit, tables_to_csv, to_json
+from dvatool.io.files import atomic_write_text
+from dvatool.io.render import OutputFormat, emit, tables_to_csv, to_json
 
 EXIT_OK = 0
 EXIT_CRITERIA = 1

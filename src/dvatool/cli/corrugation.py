@@ -101,8 +101,9 @@ def _write_outputs(out: Path, report, fmt: str) -> None:
         plot_growth,
         plot_track_receptance,
     )
+    from dvatool.io.files import atomic_write_text
     from dvatool.io.plotting import save_figure
-    from dvatool.io.render import atomic_write_text, tables_to_csv
+    from dvatool.io.render import tables_to_csv
 
     # build every figure before writing anything, so a failure leaves no half-written folder
     figures = {

@@ -16,7 +16,8 @@ from dvatool.cli.common import (
     warn,
     write_result_files,
 )
-from dvatool.io.render import OutputFormat, atomic_write_text, tables_to_csv
+from dvatool.io.files import atomic_write_text
+from dvatool.io.render import OutputFormat, tables_to_csv
 
 
 class PlotFormat(StrEnum):

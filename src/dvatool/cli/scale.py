@@ -11,7 +11,8 @@ import typer
 
 from dvatool.cli.common import fail_input, info, output
 from dvatool.config import ConfigError, Problem, read_toml, show_value, toml_text
-from dvatool.io.render import OutputFormat, atomic_write_text, to_json
+from dvatool.io.files import atomic_write_text
+from dvatool.io.render import OutputFormat, to_json
 
 KINDS = {".toml": "input", ".json": "results", ".csv": "receptance"}
 

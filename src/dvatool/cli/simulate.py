@@ -11,13 +11,8 @@ from typing import Annotated
 import typer
 
 from dvatool.cli.common import guarded, info, load_or_exit, output, stderr, warn
-from dvatool.io.render import (
-    OutputFormat,
-    atomic_write_bytes,
-    atomic_write_text,
-    tables_to_csv,
-    to_json,
-)
+from dvatool.io.files import atomic_write_bytes, atomic_write_text
+from dvatool.io.render import OutputFormat, tables_to_csv, to_json
 
 
 class AbsorberCases(StrEnum):

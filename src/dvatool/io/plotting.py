@@ -98,7 +98,7 @@ def save_figure(fig: Figure, path: str, *, fmt: str = "png") -> None:
     """Save through a temporary file and rename (atomic), then close the figure."""
     import io
 
-    from dvatool.io.render import atomic_write_bytes
+    from dvatool.io.files import atomic_write_bytes
 
     buf = io.BytesIO()
     fig.savefig(buf, format=fmt, dpi=150)

@@ -1,4 +1,4 @@
-"""Result records -> rich table, JSON or CSV, from one place; atomic file writing.
+"""Result records -> rich table, JSON or CSV, from one place.
 
 A command's result provides ``payload()`` (a JSON-able dict, SI units, ``_hz`` for Hz) and
 ``tables()`` (a list of :class:`Table`). Every output format is derived from those two.
@@ -7,16 +7,12 @@ A command's result provides ``payload()`` (a JSON-able dict, SI units, ``_hz`` f
 from __future__ import annotations
 
 import csv
-import functools
 import io
 import json
 import math
-import os
-import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
-from pathlib import Path
 from typing import Any
 
 
@@ -123,32 +119,3 @@ def emit(result: Any, fmt: OutputFormat, console: Any, write: Callable[[str], No
         write(tables_to_csv(result.tables()))
     else:
         print_tables(result.tables(), console)
-
-
-def atomic_write_text(path: str | Path, text: str) -> None:
-    """Write a file through a temporary file in the same folder, then rename it into place."""
-    atomic_write_bytes(path, text.encode("utf-8"))
-
-
-@functools.cache
-def _umask() -> int:
-    """The process umask (read once: reading it means setting it)."""
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def atomic_write_bytes(path: str | Path, data: bytes) -> None:
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        os.fchmod(fd, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
