@@ -50,7 +50,7 @@ _LAZY = {
     "Absorber": "dvatool.design.absorber",
     "equal_peak_design": "dvatool.design.absorber",
     "Config": "dvatool.config",
-    "ConfigError": "dvatool.config",
+    "ConfigError": "dvatool.io.problems",
     "load_config": "dvatool.config",
     "DesignResult": "dvatool.design.run",
     "build_model": "dvatool.design.run",

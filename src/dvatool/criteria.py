@@ -21,7 +21,106 @@ import math
 import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
+
+from pydantic import BeforeValidator
+from pydantic_core import PydanticCustomError
+
+from dvatool.io.fields import Fraction, Positive, Section, as_number
+from dvatool.io.problems import Problem, show_value
+
+if TYPE_CHECKING:
+    from dvatool.config import Config
+
+# --------------------------------------------------------------------------------------------
+# The [criteria] section: schema and cross-key rules (its keys are those of CRITERIA below)
+# --------------------------------------------------------------------------------------------
+
+
+def _mode_key(key: Any) -> int | str:
+    """A TOML table key naming a torsional mode ("1", "2", ...), or an error text."""
+    text = str(key).strip()
+    if text.isdecimal() and text == str(int(text)):
+        number = int(text)
+        if number >= 1:
+            return number
+        return f'mode "{key}" is the rigid-body mode (criteria apply to torsional modes 1, 2, ...)'
+    return f'"{key}" is not a mode number (expected torsional modes 1, 2, ...)'
+
+
+def _number_or_mode_table(value: Any) -> float | dict[int, float]:
+    """A limit for every targeted mode (a number) or per mode (``{ 1 = 18.0, 2 = 15.0 }``)."""
+    if not isinstance(value, dict):
+        if isinstance(value, list):
+            raise PydanticCustomError(
+                "dva_mode_table",
+                "expected a number or a table of mode = value, e.g. { 1 = 18.0, 2 = 15.0 } "
+                "(got {value})",
+                {"value": show_value(value)},
+            )
+        return as_number(value)
+    if not value:
+        raise PydanticCustomError(
+            "dva_mode_table", "an empty table: give mode = value pairs, e.g. { 1 = 18.0 }", {}
+        )
+    table: dict[int, float] = {}
+    problems: list[str] = []
+    for key, item in value.items():
+        mode = _mode_key(key)
+        if isinstance(mode, str):
+            problems.append(mode)
+            continue
+        try:
+            table[mode] = as_number(item)
+        except PydanticCustomError as exc:
+            problems.append(f"mode {mode}: {exc.message()}")
+    if problems:
+        raise PydanticCustomError(
+            "dva_mode_table",
+            "; ".join(problems),
+            {},
+        )
+    return dict(sorted(table.items()))
+
+
+ModeLimit = Annotated[float | dict[int, float], BeforeValidator(_number_or_mode_table)]
+
+
+class CriteriaSpec(Section):
+    """Acceptance criteria (``[criteria]``), evaluated by :func:`evaluate_criteria` below."""
+
+    min_attenuation_db: ModeLimit | None = None  # dB, every targeted mode or per mode
+    min_worst_case_attenuation_db: ModeLimit | None = None  # dB, over temperature / scatter
+    min_yield: Fraction | None = None  # -, Monte Carlo fraction meeting the requirement
+    max_ring_outer_radius: Positive | None = None  # m, outer radius R of every ring
+
+
+def criteria_problems(config: Config) -> list[Problem]:
+    """Rules of ``[criteria]``: a per-mode limit must name a mode that an absorber targets."""
+    if config.criteria is None:
+        return []
+    targeted = sorted({a.mode for a in config.absorbers})
+    have = (
+        f"absorbers target mode(s) {', '.join(str(m) for m in targeted)}"
+        if targeted
+        else "the file has no [[absorbers]]"
+    )
+    out: list[Problem] = []
+    for key in ("min_attenuation_db", "min_worst_case_attenuation_db"):
+        limit = getattr(config.criteria, key)
+        if not isinstance(limit, dict):
+            continue
+        for mode in limit:
+            if mode not in targeted:
+                out.append(
+                    Problem(f"criteria.{key}.{mode}", f"no absorber targets mode {mode} ({have})")
+                )
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Registries and evaluation
+# --------------------------------------------------------------------------------------------
 
 Figures = Mapping[str, float]
 Status = Literal["pass", "fail", "not_evaluated"]

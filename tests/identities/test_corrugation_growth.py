@@ -11,7 +11,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from dvatool.config import parse_config, read_toml
+from dvatool.config import parse_config
 from dvatool.corrugation.growth import (
     OperatingPoint,
     creep_loop_unstable,
@@ -22,6 +22,7 @@ from dvatool.corrugation.growth import (
     roll_slip_flags,
 )
 from dvatool.corrugation.run import build_corrugation
+from dvatool.io.toml import read_toml
 
 CONFIG = "configs/metro_curve.toml"
 

@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from dvatool.config import parse_config, read_toml
+from dvatool.config import parse_config
 from dvatool.corrugation.run import build_corrugation
+from dvatool.io.toml import read_toml
 from dvatool.model.wheelset import TWO_PI
 from dvatool.scaling.rules import scale_config_document
 from tests.conftest import CONFIGS

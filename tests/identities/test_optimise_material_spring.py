@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dvatool.config import MaterialSpec, load_config
+from dvatool.config import load_config
 from dvatool.design.optimise import (
     hysteretic_spring,
     loss_factor_design,
@@ -22,6 +22,7 @@ from dvatool.design.optimise import (
 )
 from dvatool.design.run import build_model, design_absorbers
 from dvatool.materials.models import Material, material_library
+from dvatool.materials.schema import MaterialSpec
 from dvatool.model.wheelset import TWO_PI
 from dvatool.ring.mounted import material_spring
 from dvatool.ring.run import run_rings

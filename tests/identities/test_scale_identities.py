@@ -15,9 +15,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from dvatool.config import parse_config, read_toml
+from dvatool.config import parse_config
 from dvatool.design.report import DesignReport
 from dvatool.design.run import build_model, run_design
+from dvatool.io.toml import read_toml
 from dvatool.scaling.rules import TABLE, mismatches, numeric_leaves, scale_config_document
 from dvatool.scaling.rules import scale_result_document as scale_json
 

@@ -114,7 +114,8 @@ def test_batch_monte_carlo_of_a_ring_config_studies_the_ring(tmp_path):
     """``dvatool batch``'s Monte Carlo analysis takes the realised ring too, so a temperature
     scatter works there as in ``dvatool sensitivity``."""
     from dvatool.batch.run import BatchOptions, _run_monte_carlo
-    from dvatool.config import parse_config, read_toml
+    from dvatool.config import parse_config
+    from dvatool.io.toml import read_toml
 
     path = tmp_path / "ring.toml"
     path.write_text(

@@ -7,8 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from dvatool.config import load_config, parse_config, read_toml
+from dvatool.config import load_config, parse_config
 from dvatool.design.run import run_design
+from dvatool.io.toml import read_toml
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from dvatool.cli import app
-from dvatool.config import key_path
+from dvatool.io.problems import key_path
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 BASES: dict[str, dict[str, Any]] = {

@@ -8,9 +8,10 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from dvatool.config import ConfigError, parse_config
+from dvatool.config import parse_config
 from dvatool.design.absorber import Absorber, equal_peak_design, rolling_receptance_with
 from dvatool.design.run import build_model
+from dvatool.io.problems import ConfigError
 from dvatool.model.peaks import find_peak
 from dvatool.model.receptance import assembled_receptance
 from dvatool.model.wheelset import TWO_PI

@@ -7,7 +7,9 @@ import pytest
 from typer.testing import CliRunner
 
 from dvatool.cli import app
-from dvatool.config import ConfigError, parse_config, read_toml
+from dvatool.config import parse_config
+from dvatool.io.problems import ConfigError
+from dvatool.io.toml import read_toml
 
 CONFIG = "configs/metro_curve.toml"
 SMALL = ["--frequency", "40:140:201", "--inertia-ratio", "0:0.02:2"]
@@ -126,7 +128,7 @@ def test_creep_law_of_needs_only_operation():
 def test_schema_creep_laws_match_the_physics():
     import typing
 
-    from dvatool.config import CreepLawName
+    from dvatool.corrugation.schema import CreepLawName
     from dvatool.wheelrail.creep import CREEP_LAWS
 
     assert typing.get_args(CreepLawName) == CREEP_LAWS

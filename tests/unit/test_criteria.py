@@ -10,8 +10,9 @@ import pytest
 from typer.testing import CliRunner
 
 from dvatool.cli import app
-from dvatool.config import ConfigError, CriteriaSpec, parse_config
-from dvatool.criteria import CRITERIA, evaluate_criteria, figures_of, overall
+from dvatool.config import parse_config
+from dvatool.criteria import CRITERIA, CriteriaSpec, evaluate_criteria, figures_of, overall
+from dvatool.io.problems import ConfigError
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 BENCH = CONFIGS / "ltn_inrets_bench.toml"

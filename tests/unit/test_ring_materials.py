@@ -8,8 +8,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from pydantic import ValidationError
 
-from dvatool.config import ConfigError, load_materials_file
+from dvatool.io.problems import ConfigError
 from dvatool.materials.models import material_library, shipped_library
+from dvatool.materials.schema import load_materials_file
 
 LIBRARY = shipped_library()
 ELASTOMERS = [n for n, m in LIBRARY.materials.items() if m.kind == "elastomer"]
@@ -151,7 +152,8 @@ def test_model_rules(tmp_path):
 )
 def test_constant_material_schema_property(modulus, eta, density):
     """A constant elastomer loads iff G > 0 and eta >= 0; otherwise one line per bad key."""
-    from dvatool.config import MaterialsFile, material_problems, problems_from_validation
+    from dvatool.io.problems import problems_from_validation
+    from dvatool.materials.schema import MaterialsFile, material_problems
 
     data = {
         "materials": {

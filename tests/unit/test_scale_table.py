@@ -90,7 +90,7 @@ def test_schema_walk_finds_the_known_keys():
 
 
 def test_schema_walk_sees_a_new_numeric_key():
-    from dvatool.config import Positive, Section
+    from dvatool.io.fields import Positive, Section
 
     class Ring(Section):
         outer_radius: Positive

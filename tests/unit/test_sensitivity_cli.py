@@ -9,7 +9,9 @@ import pytest
 from typer.testing import CliRunner
 
 from dvatool.cli import app
-from dvatool.config import ConfigError, parse_config, read_toml
+from dvatool.config import parse_config
+from dvatool.io.problems import ConfigError
+from dvatool.io.toml import read_toml
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 BENCH = str(CONFIGS / "ltn_inrets_bench.toml")

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from dvatool.config import parse_config, read_toml
+from dvatool.config import parse_config
+from dvatool.io.toml import read_toml
 from dvatool.materials.models import material_library, shipped_library
 from dvatool.ring.mounted import RingConstraints, size_ring
 from dvatool.ring.run import run_rings

@@ -17,8 +17,9 @@ from pathlib import Path
 
 import pytest
 
-from dvatool.config import parse_config, read_toml
+from dvatool.config import parse_config
 from dvatool.design.run import build_model, run_design
+from dvatool.io.toml import read_toml
 from dvatool.scaling.rules import scale_config_document
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"

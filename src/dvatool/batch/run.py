@@ -162,9 +162,9 @@ def _run_monte_carlo(config: Any, file: str, options: BatchOptions) -> AnalysisO
     """``dvatool sensitivity --monte-carlo``: ``[sensitivity] samples`` scattered designs of the
     first absorber's mode, seeded by ``[sensitivity] seed`` (figures ``yield``,
     ``worst_case_attenuation_db[mode]`` = 1st percentile)."""
-    from dvatool.config import ConfigError, Problem
     from dvatool.criteria import figures_of
     from dvatool.design.run import run_design
+    from dvatool.io.problems import ConfigError, Problem
     from dvatool.io.render import tables_to_csv, to_json
     from dvatool.sensitivity import study as se
     from dvatool.sensitivity.report import MonteCarloReport
@@ -308,7 +308,8 @@ def config_ids(paths: list[str]) -> list[str]:
 
 def read_document(path: str) -> tuple[dict[str, Any] | None, tuple[str, ...]]:
     """The parsed TOML of a config file, or the one-line problems of reading it."""
-    from dvatool.config import ConfigError, read_toml
+    from dvatool.io.problems import ConfigError
+    from dvatool.io.toml import read_toml
 
     try:
         return read_toml(path), ()
@@ -385,9 +386,10 @@ def _record(job: Job, status: Status, **extra: Any) -> dict[str, Any]:
 def _evaluate(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
     import numpy as np
 
-    from dvatool.config import ConfigError, parse_config
+    from dvatool.config import parse_config
     from dvatool.criteria import evaluate_criteria, merge_figures, overall
     from dvatool.design.run import numerical_problem
+    from dvatool.io.problems import ConfigError
 
     try:
         config = parse_config(job.document or {}, job.file)

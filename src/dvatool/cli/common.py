@@ -10,8 +10,9 @@ from typing import Any, NoReturn
 import typer
 from rich.console import Console
 
-from dvatool.config import Config, ConfigError, load_config
+from dvatool.config import Config, load_config
 from dvatool.io.files import atomic_write_text
+from dvatool.io.problems import ConfigError
 from dvatool.io.render import OutputFormat, emit, tables_to_csv, to_json
 
 EXIT_OK = 0

@@ -10,9 +10,10 @@ from typing import Annotated
 import typer
 
 from dvatool.cli.common import fail_input, info, output
-from dvatool.config import ConfigError, Problem, read_toml, show_value, toml_text
 from dvatool.io.files import atomic_write_text
+from dvatool.io.problems import ConfigError, Problem, show_value
 from dvatool.io.render import OutputFormat, to_json
+from dvatool.io.toml import read_toml, toml_text
 
 KINDS = {".toml": "input", ".json": "results", ".csv": "receptance"}
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dvatool.config import Config, ConfigError, Problem
+from dvatool.config import Config
 from dvatool.corrugation.growth import (
     ROLL_SLIP_MARGIN,
     OperatingPoint,
@@ -29,6 +29,7 @@ from dvatool.corrugation.track import (
     rail_vertical_receptance,
     wheel_vertical_receptance,
 )
+from dvatool.io.problems import ConfigError, Problem
 from dvatool.wheelrail.contact import HertzContact, hertz_contact
 from dvatool.wheelrail.creep import (
     CreepForce,
@@ -133,7 +134,7 @@ def support_of(config: Config) -> Support:
 
 def contact_of(config: Config) -> HertzContact:
     """Hertz at the static wheel load (or the contact as given)."""
-    from dvatool.config import ContactSpec
+    from dvatool.corrugation.schema import ContactSpec
 
     c = config.contact or ContactSpec()
     op = config.operation
@@ -166,7 +167,7 @@ def creep_law_of(config: Config, file: str = "<config>") -> tuple[HertzContact, 
 
     Returns (contact, C11, law) with ``law.creep_coefficient = G a b C11`` at the wheel load.
     """
-    from dvatool.config import ContactSpec, CreepSpec
+    from dvatool.corrugation.schema import ContactSpec, CreepSpec
 
     if config.operation is None:
         raise ConfigError(file, [Problem("operation", "missing section [operation]")])

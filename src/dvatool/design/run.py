@@ -12,14 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from dvatool.config import (
-    OPTIMISING_METHODS,
-    Config,
-    ConfigError,
-    Problem,
-    config_stations,
-    default_response_station,
-)
+from dvatool.config import Config
 from dvatool.design.absorber import (
     Absorber,
     ModeAttenuation,
@@ -28,6 +21,9 @@ from dvatool.design.absorber import (
     rolling_receptance_with,
 )
 from dvatool.design.optimise import Goal, optimise_absorbers
+from dvatool.design.schema import OPTIMISING_METHODS
+from dvatool.io.problems import ConfigError, Problem
+from dvatool.model.schema import config_stations, default_response_station
 from dvatool.model.wheelset import TWO_PI, Shaft, TorsionModel, modal_model, shaft_line_model
 
 NODE_TOLERANCE = 1e-3  # |phi(d)| / max |phi| below which a station is a node

@@ -34,14 +34,9 @@ from pathlib import Path
 
 import numpy as np
 
-from dvatool.config import (
-    Config,
-    ConfigError,
-    MaterialSpec,
-    Problem,
-    load_materials_file,
-    shipped_materials_path,
-)
+from dvatool.config import Config
+from dvatool.io.problems import ConfigError, Problem
+from dvatool.materials.schema import MaterialSpec, load_materials_file, shipped_materials_path
 from dvatool.model.wheelset import TWO_PI
 
 GAS_CONSTANT = 8.314462618  # J/(mol K)
@@ -331,7 +326,7 @@ def material_library(
 
 def check_ring_materials(config: Config, library: MaterialLibrary, file: str) -> None:
     """Raise :class:`ConfigError` for ring materials that are unknown or of the wrong kind."""
-    from dvatool.config import ring_material_problems
+    from dvatool.ring.schema import ring_material_problems
 
     problems: list[Problem] = ring_material_problems(config, library.kinds())
     if problems:

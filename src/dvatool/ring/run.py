@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from dvatool.config import Config, ConfigError, Problem, RingSpec
+from dvatool.config import Config
 from dvatool.design.absorber import Absorber, equal_peak_design
 from dvatool.design.optimise import material_comparison, material_design
 from dvatool.design.run import (
@@ -25,6 +25,7 @@ from dvatool.design.run import (
     evaluate,
     response_station,
 )
+from dvatool.io.problems import ConfigError, Problem
 from dvatool.materials.models import Material, MaterialLibrary, check_ring_materials
 from dvatool.model.wheelset import TWO_PI, TorsionModel
 from dvatool.ring.mounted import (
@@ -37,6 +38,7 @@ from dvatool.ring.mounted import (
     size_ring,
     tuned_frequency_hz,
 )
+from dvatool.ring.schema import RingSpec
 
 MAX_RESIZE = 8  # closest-feasible iterations (inertia that fits <-> tuning for that inertia)
 

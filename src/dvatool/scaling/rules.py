@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import Any, Literal
 
-from dvatool.config import Problem, key_path
+from dvatool.io.problems import Problem, key_path
 from dvatool.io.render import Column, Table
 
 Scope = Literal["toml", "json", "csv"]
@@ -520,7 +520,8 @@ def scale_config_document(
     first and the result too, and the result is checked key by key against the scaled
     validated model. Raises :class:`~dvatool.config.ConfigError` on bad input.
     """
-    from dvatool.config import ConfigError, parse_config
+    from dvatool.config import parse_config
+    from dvatool.io.problems import ConfigError
 
     e = check_factor(factor)
     config = parse_config(raw, file)
@@ -577,7 +578,7 @@ def scale_result_document(
     Every numeric value must have a rule of scope ``json``; the ``scaling`` entry records the
     source and the factor (it replaces that of an already scaled file).
     """
-    from dvatool.config import ConfigError
+    from dvatool.io.problems import ConfigError
 
     e = check_factor(factor)
     if not isinstance(data, dict):
@@ -599,7 +600,7 @@ def scale_csv_text(text: str, factor: float, *, file: str = "<csv>", source: str
     import csv
     import io
 
-    from dvatool.config import ConfigError
+    from dvatool.io.problems import ConfigError
 
     e = check_factor(factor)
     lines = [line for line in text.splitlines() if line.strip() and not line.startswith("#")]

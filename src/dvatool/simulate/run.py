@@ -15,8 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from dvatool.config import Config, ConfigError, CreepSpec, Problem
+from dvatool.config import Config
+from dvatool.corrugation.schema import CreepSpec
 from dvatool.design.absorber import Absorber
+from dvatool.io.problems import ConfigError, Problem
 from dvatool.io.render import Column, Table
 from dvatool.model.wheelset import TorsionModel
 from dvatool.simulate.model import (

@@ -1,0 +1,268 @@
+"""The ``[wheelset]`` section: modal data or a shaft line, and their cross-key rules.
+
+A wheelset is described either by its modes (``[[wheelset.modes]]``: frequency, damping ratio,
+modal inertia and shape at every station) or by a shaft line (``[[wheelset.stations]]`` joined
+by ``[[wheelset.shafts]]``, solved by finite elements); docs/input-format.md documents every key.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from dvatool.io.fields import (
+    DampingRatio,
+    ElementCount,
+    NonNegative,
+    Number,
+    Positive,
+    Section,
+    Text,
+)
+from dvatool.io.problems import Problem, did_you_mean, show_value
+
+if TYPE_CHECKING:
+    from dvatool.config import Config
+
+
+class ModeSpec(Section):
+    frequency: NonNegative  # Hz, 0 for the rigid-body mode
+    damping_ratio: DampingRatio | None = None  # -, required for torsional modes
+    modal_inertia: Positive  # kg m^2
+    shape: dict[str, Number]  # - , amplitude at each station
+
+
+class StationSpec(Section):
+    name: Text
+    inertia: NonNegative = 0.0  # kg m^2
+
+
+class ShaftSpec(Section):
+    between: tuple[Text, Text]
+    length: Positive  # m
+    diameter: Positive  # m
+    bore: NonNegative = 0.0  # m
+    shear_modulus: Positive  # Pa
+    density: Positive  # kg/m^3
+    elements: ElementCount = 10
+
+
+class DampingSpec(Section):
+    ratio: DampingRatio = 0.005  # every torsional mode
+    ratios: list[DampingRatio] = []  # per torsional mode, from mode 1
+
+
+class WheelsetSpec(Section):
+    rolling_radius: Positive  # m
+    response_station: Text | None = None
+    modes: list[ModeSpec] | None = None
+    stations: list[StationSpec] | None = None
+    shafts: list[ShaftSpec] | None = None
+    damping: DampingSpec | None = None
+
+
+# --------------------------------------------------------------------------------------------
+# Stations
+# --------------------------------------------------------------------------------------------
+
+
+def config_stations(config: Config) -> list[str]:
+    """Station names in file order (shaft line) or in order of first appearance (modes)."""
+    ws = config.wheelset
+    if ws.stations is not None:
+        return [s.name for s in ws.stations]
+    names: list[str] = []
+    for mode in ws.modes or []:
+        names += [s for s in mode.shape if s not in names]
+    return names
+
+
+def default_response_station(stations: list[str]) -> str:
+    """The first station whose name starts with "wheel", else the first station."""
+    for name in stations:
+        if name.lower().startswith("wheel"):
+            return name
+    return stations[0]
+
+
+# --------------------------------------------------------------------------------------------
+# Cross-key rules
+# --------------------------------------------------------------------------------------------
+
+
+def wheelset_description_problems(ws: WheelsetSpec) -> list[Problem]:
+    """The problem of a wheelset described both ways or not at all (else nothing)."""
+    if ws.modes is not None and ws.stations is not None:
+        return [
+            Problem(
+                "wheelset",
+                "give either [[wheelset.modes]] or [[wheelset.stations]], never both",
+            )
+        ]
+    if ws.modes is None and ws.stations is None:
+        return [
+            Problem(
+                "wheelset",
+                "missing a description: give [[wheelset.modes]] (modal data) or "
+                "[[wheelset.stations]] with [[wheelset.shafts]] (a shaft line)",
+            )
+        ]
+    return []
+
+
+def wheelset_problems(ws: WheelsetSpec, stations: list[str]) -> list[Problem]:
+    """Cross-key rules of a ``[wheelset]`` described one way (modes or a shaft line)."""
+    out: list[Problem] = []
+    if ws.modes is not None:
+        out += modal_problems(ws)
+        if ws.shafts is not None:
+            out.append(Problem("wheelset.shafts", "only with [[wheelset.stations]] (a shaft line)"))
+    else:
+        out += shaft_line_problems(ws)
+    if ws.response_station is not None and ws.response_station not in stations:
+        out.append(
+            Problem(
+                "wheelset.response_station",
+                f'unknown station "{ws.response_station}"'
+                f"{did_you_mean(ws.response_station, stations)}; "
+                f"stations are {', '.join(stations)}",
+            )
+        )
+    return out
+
+
+def shaft_line_problems(ws: WheelsetSpec) -> list[Problem]:
+    """Shaft-line rules: unique station names, shafts joining known stations, one connected line."""
+    out: list[Problem] = []
+    stations = ws.stations or []
+    names = [s.name for s in stations]
+    seen: dict[str, int] = {}
+    for i, name in enumerate(names):
+        if name in seen:
+            out.append(
+                Problem(
+                    f"wheelset.stations[{i}].name",
+                    f'duplicate station name "{name}" (already stations[{seen[name]}])',
+                )
+            )
+        else:
+            seen[name] = i
+    if not ws.shafts:
+        if len(stations) > 1:
+            out.append(
+                Problem("wheelset.shafts", "missing: a shaft line needs [[wheelset.shafts]]")
+            )
+        elif len(stations) == 1:
+            out.append(Problem("wheelset.stations", "a shaft line needs at least two stations"))
+        return out
+    for i, shaft in enumerate(ws.shafts):
+        for j, end in enumerate(shaft.between):
+            if end not in seen:
+                out.append(
+                    Problem(
+                        f"wheelset.shafts[{i}].between[{j}]",
+                        f'unknown station "{end}"{did_you_mean(end, names)}; '
+                        f"stations are {', '.join(names)}",
+                    )
+                )
+        if shaft.between[0] == shaft.between[1]:
+            out.append(
+                Problem(
+                    f"wheelset.shafts[{i}].between",
+                    f'a shaft must join two different stations (got "{shaft.between[0]}" twice)',
+                )
+            )
+        if shaft.bore >= shaft.diameter:
+            out.append(
+                Problem(
+                    f"wheelset.shafts[{i}].bore",
+                    f"must be < diameter {show_value(shaft.diameter)} "
+                    f"(got {show_value(shaft.bore)})",
+                )
+            )
+    if out:
+        return out
+    # connectivity (union-find over the stations)
+    parent = {n: n for n in names}
+
+    def root(n: str) -> str:
+        while parent[n] != n:
+            parent[n] = parent[parent[n]]
+            n = parent[n]
+        return n
+
+    for shaft in ws.shafts:
+        parent[root(shaft.between[0])] = root(shaft.between[1])
+    groups: dict[str, list[str]] = {}
+    for n in names:
+        groups.setdefault(root(n), []).append(n)
+    if len(groups) > 1:
+        parts = " | ".join("{" + ", ".join(g) + "}" for g in groups.values())
+        out.append(
+            Problem(
+                "wheelset.shafts",
+                f"the shaft line is disconnected: no shaft joins {parts}",
+            )
+        )
+    if ws.damping is not None and len(ws.damping.ratios) > len(names) + sum(
+        s.elements - 1 for s in ws.shafts
+    ):
+        out.append(Problem("wheelset.damping.ratios", "more ratios than the model has modes"))
+    return out
+
+
+def modal_problems(ws: WheelsetSpec) -> list[Problem]:
+    """Modal-data rules: one rigid-body mode at most, every station in every shape, damping."""
+    out: list[Problem] = []
+    modes = ws.modes or []
+    if not modes:
+        return [Problem("wheelset.modes", "must list at least one mode")]
+    names: list[str] = []
+    for mode in modes:
+        names += [s for s in mode.shape if s not in names]
+    rigid = [i for i, m in enumerate(modes) if m.frequency == 0.0]
+    for i in rigid[1:]:
+        out.append(
+            Problem(
+                f"wheelset.modes[{i}].frequency",
+                f"a second rigid-body mode (frequency 0; the first is modes[{rigid[0]}])",
+            )
+        )
+    for i, mode in enumerate(modes):
+        if not mode.shape:
+            out.append(Problem(f"wheelset.modes[{i}].shape", "must give at least one station"))
+            continue
+        missing = [s for s in names if s not in mode.shape]
+        if missing:
+            out.append(
+                Problem(
+                    f"wheelset.modes[{i}].shape",
+                    f"missing station(s) {', '.join(missing)} (every mode must give every "
+                    "station; write 0.0 at a node)",
+                )
+            )
+        if all(v == 0.0 for v in mode.shape.values()):
+            out.append(Problem(f"wheelset.modes[{i}].shape", "all amplitudes are 0"))
+        if mode.frequency > 0.0 and mode.damping_ratio is None:
+            out.append(Problem(f"wheelset.modes[{i}].damping_ratio", "missing required key"))
+        if mode.frequency == 0.0 and len(set(mode.shape.values())) > 1:
+            out.append(
+                Problem(
+                    f"wheelset.modes[{i}].shape",
+                    "a rigid-body mode (frequency 0) turns every station alike: amplitudes "
+                    f"must be equal (got {', '.join(show_value(v) for v in mode.shape.values())})",
+                )
+            )
+    freqs = sorted(m.frequency for m in modes if m.frequency > 0)
+    for a, b in zip(freqs[:-1], freqs[1:], strict=True):
+        if b == a:
+            out.append(
+                Problem("wheelset.modes", f"two modes with the same frequency {show_value(a)} Hz")
+            )
+    if ws.damping is not None:
+        out.append(
+            Problem(
+                "wheelset.damping",
+                "only for a shaft line; with [[wheelset.modes]] give damping_ratio per mode",
+            )
+        )
+    return out

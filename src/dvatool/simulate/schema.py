@@ -1,0 +1,155 @@
+"""The ``[rig]`` section: a roller-rig simulation of the wheelset, and its cross-key rules.
+
+Two wheels on rollers at a speed and load, a shaker force at one contact (a sweep, a dwell or a
+recorded series) and the solver's step and output rate (docs/input-format.md "Roller-rig
+simulation").
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Literal
+
+from dvatool.io.fields import NonNegative, Number, Positive, Section, Text
+from dvatool.io.problems import Problem, did_you_mean, show_value
+
+if TYPE_CHECKING:
+    from dvatool.config import Config
+
+
+RigExcitationKind = Literal["sweep", "dwell", "series"]
+
+
+class RigExcitationSpec(Section):
+    kind: RigExcitationKind = "sweep"
+    amplitude: NonNegative = 40.0  # N, shaker force amplitude (sweep, dwell)
+    start_frequency_hz: Positive = 170.0  # Hz (sweep)
+    stop_frequency_hz: Positive = 250.0  # Hz (sweep)
+    spacing: Literal["linear", "log"] = "linear"  # sweep law
+    frequency_hz: Positive | None = None  # Hz (dwell)
+    duration: Positive | None = None  # s (sweep: 20, dwell: 1; series: the file's length)
+    file: Text | None = None  # CSV time_s,force_n (series), relative to the config file
+
+
+class RigSolverSpec(Section):
+    time_step: Positive = 5.0e-5  # s, exponential-integrator step
+    output_rate_hz: Positive = 5000.0  # Hz, rate of the stored time histories
+
+
+class RigSpec(Section):
+    speed: Positive  # m/s, roller surface speed V
+    wheel_load: Positive  # N, static normal load on each wheel
+    wheel_loads: tuple[Positive, Positive] | None = None  # N, per contact (overrides)
+    contact_stations: tuple[Text, Text] | None = None  # default: the first two "wheel*"
+    shaker_station: Text | None = None  # default: the second contact
+    measurement_station: Text | None = None  # default: the contact without the shaker
+    conicity: NonNegative = 0.0  # -, equivalent conicity gamma
+    lateral_offset: Number | None = None  # m, y
+    lateral_force: Number | None = None  # N, with lateral_stiffness: y = F / k
+    lateral_stiffness: Positive | None = None  # N/m
+    rolling_radii: tuple[Positive, Positive] | None = None  # m, given directly
+    creep_coefficient: Positive  # N, Kalker C = G a b C11 at wheel_load
+    relaxation_length: NonNegative = 0.0  # m, 0: quasi-static creep
+    excitation: RigExcitationSpec = RigExcitationSpec()
+    solver: RigSolverSpec = RigSolverSpec()
+
+
+def rig_problems(config: Config, stations: list[str]) -> list[Problem]:
+    """Cross-key rules of ``[rig]``: contact stations, lateral position, excitation, solver."""
+    rig = config.rig
+    if rig is None:
+        return []
+    out: list[Problem] = []
+    wheels = [s for s in stations if s.lower().startswith("wheel")]
+    contacts = list(rig.contact_stations) if rig.contact_stations else wheels[:2]
+    if rig.contact_stations is None and len(contacts) < 2:
+        out.append(
+            Problem(
+                "rig.contact_stations",
+                "missing: the wheelset has fewer than two stations named wheel*; give the two "
+                "contact stations",
+            )
+        )
+    for i, name in enumerate(rig.contact_stations or ()):
+        if name not in stations:
+            out.append(
+                Problem(
+                    f"rig.contact_stations[{i}]",
+                    f'unknown station "{name}"{did_you_mean(name, stations)}; '
+                    f"stations are {', '.join(stations)}",
+                )
+            )
+    if len(set(contacts)) < len(contacts):
+        out.append(Problem("rig.contact_stations", "the two contacts must be different stations"))
+    for key in ("shaker_station", "measurement_station"):
+        name = getattr(rig, key)
+        if name is not None and name not in contacts:
+            out.append(
+                Problem(
+                    f"rig.{key}",
+                    f'"{name}" is not a contact station{did_you_mean(name, contacts)}; '
+                    f"contacts are {', '.join(contacts)}",
+                )
+            )
+    given = [
+        k
+        for k, on in (
+            ("lateral_offset", rig.lateral_offset is not None),
+            ("lateral_force", rig.lateral_force is not None),
+            ("rolling_radii", rig.rolling_radii is not None),
+        )
+        if on
+    ]
+    if len(given) > 1:
+        out.append(
+            Problem(
+                f"rig.{given[1]}",
+                f"give only one of lateral_offset, lateral_force (with lateral_stiffness) or "
+                f"rolling_radii (also got {given[0]})",
+            )
+        )
+    if rig.lateral_force is not None and rig.lateral_stiffness is None:
+        out.append(Problem("rig.lateral_stiffness", "missing: lateral_force needs it (y = F / k)"))
+    if rig.lateral_stiffness is not None and rig.lateral_force is None:
+        out.append(Problem("rig.lateral_stiffness", "only used with lateral_force"))
+    y = rig.lateral_offset
+    if y is None and rig.lateral_force is not None and rig.lateral_stiffness:
+        y = rig.lateral_force / rig.lateral_stiffness
+    if y is not None and rig.conicity * abs(y) >= config.wheelset.rolling_radius:
+        out.append(
+            Problem("rig.conicity", "conicity x lateral offset must be < the rolling radius")
+        )
+    ex = rig.excitation
+    if ex.kind == "dwell" and ex.frequency_hz is None:
+        out.append(Problem("rig.excitation.frequency_hz", 'missing: kind "dwell" needs it'))
+    if ex.kind == "series" and ex.file is None:
+        out.append(Problem("rig.excitation.file", 'missing: kind "series" needs a CSV file'))
+    if ex.kind != "series" and ex.file is not None:
+        out.append(Problem("rig.excitation.file", 'only used with kind = "series"'))
+    loads = rig.wheel_loads or (rig.wheel_load, rig.wheel_load)
+    if ex.kind != "series" and ex.amplitude >= min(loads):
+        out.append(
+            Problem(
+                "rig.excitation.amplitude",
+                f"must be < the static wheel load {show_value(min(loads))} N (the wheel would "
+                f"lift) (got {show_value(ex.amplitude)})",
+            )
+        )
+    solver = rig.solver
+    top = max(ex.start_frequency_hz, ex.stop_frequency_hz, ex.frequency_hz or 0.0)
+    if ex.kind != "series" and solver.time_step * top > 0.05:
+        out.append(
+            Problem(
+                "rig.solver.time_step",
+                f"too long for {show_value(top)} Hz excitation: needs <= {0.05 / top:.3g} s "
+                f"(20 steps per period) (got {show_value(solver.time_step)})",
+            )
+        )
+    if solver.output_rate_hz * solver.time_step > 1.0 + 1e-9:
+        out.append(
+            Problem(
+                "rig.solver.output_rate_hz",
+                f"must be <= 1 / time_step = {1.0 / solver.time_step:.6g} Hz "
+                f"(got {show_value(solver.output_rate_hz)})",
+            )
+        )
+    return out
