@@ -36,8 +36,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# Rail sections (EN 13674-1 nominal values; shear coefficient and density as in Thompson 2009,
-# Table 3.1: kappa = 0.4 vertical for a rail section is an assumption of that table)
+# Rail sections (EN 13674-1 nominal values; shear coefficient as in Thompson 2009, Table 3.1:
+# kappa = 0.4 vertical for a rail section is an assumption of that table). The density of the
+# rotary inertia follows from mass / area (7850 kg/m^3 for UIC60).
 RAILS: dict[str, dict[str, float]] = {
     "UIC60": {"mass": 60.21, "area": 7.670e-3, "second_moment": 3.038e-5},
     "UIC54": {"mass": 54.77, "area": 6.977e-3, "second_moment": 2.346e-5},
@@ -45,7 +46,6 @@ RAILS: dict[str, dict[str, float]] = {
 RAIL_YOUNGS_MODULUS = 2.1e11  # Pa
 RAIL_SHEAR_MODULUS = 8.1e10  # Pa
 RAIL_SHEAR_COEFFICIENT = 0.4  # - (Thompson 2009, Table 3.1)
-RAIL_DENSITY = 7850.0  # kg/m^3
 
 
 @dataclass(frozen=True)

@@ -25,8 +25,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 
 @dataclass(frozen=True)
 class HertzContact:
@@ -120,11 +118,4 @@ def hertz_contact(
         stiffness=float(1.5 * normal_force / delta),
         hertz_constant=float(delta / normal_force ** (2.0 / 3.0)),
         effective_modulus=float(e_star),
-    )
-
-
-def contact_pressure_peak(contact: HertzContact) -> float:
-    """p_0 = 3 N / (2 pi a b). [Pa]"""
-    return (
-        1.5 * contact.normal_force / (np.pi * contact.semi_axis_rolling * contact.semi_axis_lateral)
     )
