@@ -1,4 +1,4 @@
-"""The time-stepping kernel of :mod:`dvatool.simulate.model`: exponential (ETD2RK) steps of the rig.
+"""The time-stepping kernel of :mod:`dvatool.simulate.integrate`: exponential (ETD2RK) steps.
 
 One step of Cox & Matthews' second-order exponential Runge-Kutta scheme (ETD2RK, J. Comput.
 Phys. 176, 2002, Eq. 22) for ``z' = L z + P u(z, t)``:
@@ -10,16 +10,17 @@ with ``Phi = exp(L h)``, ``P1 = h phi_1(L h) P``, ``P2 = h phi_2(L h) P`` comput
 part (modes, absorbers, creep linearised at the operating point) is integrated exactly; only the
 creep law's departure from its linearisation, ``u``, is approximated (second order in h).
 
-The creep law is read from a table (cubic Hermite in creepage, linear in normal load) so that the
-kernel can be compiled by numba when it is installed (the optional ``fast`` extra). Without numba
-the same functions run as plain Python over numpy arrays: identical results, much slower.
+The creep law is read from a table (cubic Hermite in creepage, linear in normal load) so that
+numba can compile the kernel. numba is a dependency of dvatool (pyproject.toml); where it cannot
+be imported (a platform without a numba build, say) the same functions run uncompiled, as plain
+Python over numpy arrays: the same scheme, much slower (``dvatool simulate`` warns).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-try:  # optional: numba compiles the loop (the `fast` extra); the fallback is the same code
+try:  # numba is a dependency; the uncompiled fallback is for where it cannot be imported
     import numba
 
     HAVE_NUMBA = True
