@@ -16,6 +16,7 @@ import pytest
 
 from dvatool.config import load_config
 from dvatool.model.wheelset import TorsionModel
+from dvatool.simulate.integrate import prepare
 from dvatool.simulate.model import (
     Contact,
     Dwell,
@@ -24,7 +25,6 @@ from dvatool.simulate.model import (
     creep_function,
     mechanical_energy,
     no_creep,
-    prepare,
 )
 from dvatool.simulate.run import rig_setup
 from dvatool.wheelrail.creep import CreepLaw

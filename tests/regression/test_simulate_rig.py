@@ -12,7 +12,8 @@ import pytest
 
 from dvatool.config import load_config
 from dvatool.simulate.model import SineSweep
-from dvatool.simulate.run import SimulateReport, rig_setup, run_cases
+from dvatool.simulate.report import SimulateReport
+from dvatool.simulate.run import rig_setup, run_cases
 
 RIG = Path(__file__).parents[2] / "configs" / "ltn_inrets_rig.toml"
 

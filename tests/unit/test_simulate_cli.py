@@ -11,7 +11,8 @@ import pytest
 from typer.testing import CliRunner
 
 from dvatool.cli import app
-from dvatool.simulate.model import SineSweep, creep_table
+from dvatool.simulate.integrate import creep_table
+from dvatool.simulate.model import SineSweep
 from dvatool.simulate.run import loop_area
 
 RIG = Path(__file__).parents[2] / "configs" / "ltn_inrets_rig.toml"

@@ -16,12 +16,12 @@ import pytest
 
 from dvatool.config import load_config
 from dvatool.model.wheelset import TWO_PI
+from dvatool.simulate.integrate import prepare
 from dvatool.simulate.model import (
     Contact,
     Dwell,
     assemble_rig,
     linear_velocity_response,
-    prepare,
     rolling_radii,
 )
 from dvatool.simulate.run import rig_setup

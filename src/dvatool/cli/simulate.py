@@ -58,7 +58,8 @@ def simulate(
     histories (npz or csv, docs/simulate.md) and the Figure 15 analogues (PNG).
     """
     from dvatool.simulate.kernel import HAVE_NUMBA
-    from dvatool.simulate.run import SimulateReport, rig_setup, run_cases
+    from dvatool.simulate.report import SimulateReport
+    from dvatool.simulate.run import rig_setup, run_cases
 
     config = load_or_exit(file)
     setup = guarded(lambda: rig_setup(config, str(file)), str(file))
@@ -107,7 +108,8 @@ def write_outputs(out: Path, report, history: HistoryFormat) -> list[Path]:
         plot_phase_plane,
         plot_velocity_spectrum,
     )
-    from dvatool.simulate.run import first_torsion_frequency, history_csv, history_npz
+    from dvatool.simulate.report import history_csv, history_npz
+    from dvatool.simulate.run import first_torsion_frequency
 
     written = [out / "simulate.json"]
     atomic_write_text(written[0], to_json(report.payload()))

@@ -1,4 +1,8 @@
-"""Time-domain roll-slip simulation of a wheelset on a roller rig (seed §5.2-5.4, docs/simulate.md).
+"""The roller-rig model: a wheelset's modes, its absorbers and the wheel-roller contacts.
+
+Time-domain roll-slip simulation of a wheelset on a roller rig (seed §5.2-5.4,
+docs/simulate.md). This module holds the model and its linearisation; the time integration is
+in :mod:`dvatool.simulate.integrate`.
 
 Model
 -----
@@ -17,19 +21,15 @@ speed V. The rotation of station s is ``theta_s = sum_k phi_k(s) q_k``.
 M = diag(mu_k, J_a), C = modal damping 2 zeta_k omega_k mu_k plus the absorbers' dashpots, K =
 modal stiffness mu_k omega_k^2 plus the absorbers' springs. The steady state (constant shaker
 force 0) fixes Omega_ref (zero net creep torque on the rigid-body mode) and the static twist.
-
-Integration: exponential Runge-Kutta (ETD2RK, :mod:`dvatool.simulate.kernel`) of the deviations
-from the steady state. The linear part, with the creep law linearised at the operating point
-(its damping r^2 beta / V makes the system stiff when the contact sticks), is integrated exactly
-by a matrix exponential; the creep law's departure from the linearisation and the shaker's load
-variation are the second-order explicit part.
+Linearised at that operating point (creep slope beta = dF/dnu, load slope alpha = dF/dN), the
+model gives the first-order form :func:`state_space` that the integrator splits into its exact
+linear part, and the frequency-domain prediction :func:`linear_velocity_response`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import NamedTuple
 
 import numpy as np
 
@@ -334,7 +334,7 @@ def operating_point(rig: RigModel, creep: CreepFunction) -> OperatingPoint:
 
 
 # --------------------------------------------------------------------------------------------
-# First-order form and the exponential integrator's matrices
+# Linearisation: the first-order form of the deviations
 # --------------------------------------------------------------------------------------------
 
 
@@ -380,310 +380,6 @@ def state_space(rig: RigModel, point: OperatingPoint) -> StateSpace:
     return StateSpace(a, p, np.asarray(scale, dtype=float), velocity_map)
 
 
-def etd_matrices(a: np.ndarray, p: np.ndarray, h: float) -> tuple[np.ndarray, ...]:
-    """``exp(A h)``, ``h phi_1(A h) P`` and ``h phi_2(A h) P`` from one matrix exponential.
-
-    The exponential of the block matrix [[A h, P h, 0], [0, 0, I], [0, 0, 0]] holds them in its
-    first block row (Van Loan 1978; valid for singular A, e.g. the rigid-body mode).
-    """
-    from scipy.linalg import expm
-
-    nz, nu = p.shape
-    big = np.zeros((nz + 2 * nu, nz + 2 * nu))
-    big[:nz, :nz] = a * h
-    big[:nz, nz : nz + nu] = p * h
-    big[nz : nz + nu, nz + nu :] = np.eye(nu)
-    e = expm(big)
-    return e[:nz, :nz], e[:nz, nz : nz + nu], e[:nz, nz + nu :]
-
-
-# --------------------------------------------------------------------------------------------
-# Creep table for the kernel
-# --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class CreepTable:
-    """F and dF/dnu of one contact on a grid: uniform in creepage, uniform in load."""
-
-    nu0: float
-    dnu: float
-    load0: float
-    dload: float
-    force: np.ndarray  # (n_load, n_nu) [N]
-    slope: np.ndarray  # (n_load, n_nu) [N]
-
-    def evaluate(self, nu: np.ndarray, load: np.ndarray) -> np.ndarray:
-        """Vectorised version of the kernel's interpolation (for checks). [N]"""
-        from dvatool.simulate.kernel import _table_force
-
-        fun = getattr(_table_force, "py_func", _table_force)
-        nu, load = np.broadcast_arrays(np.asarray(nu, float), np.asarray(load, float))
-        return np.array(
-            [
-                fun(x, n, self.nu0, self.dnu, self.load0, self.dload, self.force, self.slope)
-                for x, n in zip(nu.ravel(), load.ravel(), strict=True)
-            ]
-        ).reshape(nu.shape)
-
-
-def creep_table(
-    creep: CreepFunction,
-    nu_range: tuple[float, float],
-    load_range: tuple[float, float],
-    *,
-    nu_points: int = 40001,
-    load_points: int = 9,
-) -> CreepTable:
-    """Tabulate a creep law for the kernel (cubic Hermite in nu: error ~ dnu^4 F'''' / 384)."""
-    nu = np.linspace(*nu_range, nu_points)
-    lo, hi = load_range
-    if hi <= lo:
-        hi = lo * (1.0 + 1e-6) + 1e-9
-    loads = np.linspace(lo, hi, load_points)
-    f, slope, _ = creep(nu[None, :], loads[:, None])
-    return CreepTable(
-        float(nu[0]),
-        float(nu[1] - nu[0]),
-        float(loads[0]),
-        float(loads[1] - loads[0]),
-        np.ascontiguousarray(np.broadcast_to(f, (load_points, nu_points)), dtype=float),
-        np.ascontiguousarray(np.broadcast_to(slope, (load_points, nu_points)), dtype=float),
-    )
-
-
-class KernelParams(NamedTuple):
-    velocity_map: np.ndarray
-    creepage: np.ndarray
-    radius: np.ndarray
-    speed: float
-    load: np.ndarray
-    shaker_gain: np.ndarray
-    nu0: float
-    dnu: float
-    load0: np.ndarray
-    dload: np.ndarray
-    force: np.ndarray  # (n_c, n_load, n_nu)
-    slope: np.ndarray
-    force_ss: np.ndarray
-    beta: np.ndarray
-    input_scale: np.ndarray
-
-
-# --------------------------------------------------------------------------------------------
-# Simulation
-# --------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class TimeHistory:
-    """A simulated record (SI units; angular velocities are deviations from Omega_ref).
-
-    Attributes
-    ----------
-    time : (n_t,) [s]
-    state : (n_t, n_z) deviations z = [x, x', w] from the steady state.
-    shaker_force : (n_t,) [N]
-    wheel_velocity : (n_t, n_c) rotational velocity of each contact's station. [rad/s]
-    creepage : (n_t, n_c) [-]
-    creep_force : (n_t, n_c) [N]
-    normal_force : (n_t, n_c) [N]
-    """
-
-    time: np.ndarray
-    state: np.ndarray
-    shaker_force: np.ndarray
-    wheel_velocity: np.ndarray
-    creepage: np.ndarray
-    creep_force: np.ndarray
-    normal_force: np.ndarray
-    reference_speed: float
-    time_step: float
-    steps: int
-    stations: tuple[str, ...]
-    out_of_table: bool = False
-
-    @property
-    def sample_rate(self) -> float:
-        return 1.0 / float(self.time[1] - self.time[0])
-
-
-@dataclass(frozen=True)
-class Simulation:
-    """A rig model ready to integrate: operating point, ETD matrices, creep table."""
-
-    rig: RigModel
-    creep: CreepFunction
-    point: OperatingPoint
-    space: StateSpace
-    time_step: float
-
-    def run(
-        self,
-        excitation: Excitation,
-        *,
-        duration: float | None = None,
-        output_stride: int = 1,
-        initial_state: np.ndarray | None = None,
-        progress: Callable[[float], None] | None = None,
-        chunk_steps: int = 20000,
-    ) -> TimeHistory:
-        """Integrate from the steady state (or ``initial_state``) over ``duration`` seconds."""
-        from dvatool.simulate.kernel import run_steps
-
-        h = self.time_step
-        big_t = excitation.duration if duration is None else duration
-        n_steps = max(int(round(big_t / h)), 1)
-        n_steps = int(np.ceil(n_steps / output_stride)) * output_stride
-        t_all = np.arange(n_steps + 1) * h
-        shaker = np.ascontiguousarray(excitation.force(t_all), dtype=float)
-        rig, point, space = self.rig, self.point, self.space
-        nz = space.a.shape[0]
-        loads = rig.loads[None, :] + rig.shaker_gain[None, :] * shaker[:, None]
-        table = self._table(point, loads)
-        phi, p1, p2 = etd_matrices(space.a, space.p, h)
-        params = KernelParams(
-            velocity_map=np.ascontiguousarray(space.velocity_map),
-            creepage=point.creepage,
-            radius=rig.radii,
-            speed=rig.speed,
-            load=rig.loads,
-            shaker_gain=rig.shaker_gain,
-            nu0=table[0].nu0,
-            dnu=table[0].dnu,
-            load0=np.array([t.load0 for t in table]),
-            dload=np.array([t.dload for t in table]),
-            force=np.ascontiguousarray(np.stack([t.force for t in table])),
-            slope=np.ascontiguousarray(np.stack([t.slope for t in table])),
-            force_ss=point.force,
-            beta=point.beta,
-            input_scale=space.input_scale,
-        )
-        z = np.zeros(nz) if initial_state is None else np.array(initial_state, dtype=float)
-        n_out = n_steps // output_stride + 1
-        out = np.empty((n_out, nz))
-        chunk = max(chunk_steps // output_stride, 1) * output_stride
-        row = 0
-        k = 0
-        phi, p1, p2 = (np.ascontiguousarray(m) for m in (phi, p1, p2))
-        while k < n_steps:
-            m = min(chunk, n_steps - k)
-            buf = np.empty((m // output_stride + 1, nz))
-            z = run_steps(z, shaker[k : k + m + 1], output_stride, buf, phi, p1, p2, params)
-            if row == 0:
-                out[0] = buf[0]
-            out[row + 1 : row + 1 + m // output_stride] = buf[1:]
-            row += m // output_stride
-            k += m
-            if progress is not None:
-                progress(k / n_steps)
-        return self._history(t_all[::output_stride], out, shaker[::output_stride], n_steps)
-
-    def _table(self, point: OperatingPoint, loads: np.ndarray) -> list[CreepTable]:
-        nu = point.creepage
-        span = max(0.05, 4.0 * float(np.max(np.abs(nu))))
-        lo, hi = float(nu.min()) - span, float(nu.max()) + span
-        out = []
-        for i in range(len(self.rig.contacts)):
-            n_lo, n_hi = float(loads[:, i].min()), float(loads[:, i].max())
-            pad = 0.02 * max(n_hi - n_lo, 1e-3 * abs(n_hi))
-            out.append(creep_table(self.creep, (lo, hi), (n_lo - pad, n_hi + pad)))
-        return out
-
-    def _history(self, t: np.ndarray, z: np.ndarray, shaker: np.ndarray, steps: int) -> TimeHistory:
-        rig, point, space = self.rig, self.point, self.space
-        vel = z @ space.velocity_map.T
-        nu = point.creepage[None, :] + rig.radii[None, :] * vel / rig.speed
-        loads = rig.loads[None, :] + rig.shaker_gain[None, :] * shaker[:, None]
-        if rig.relaxation_length > 0.0:
-            force = point.force[None, :] + z[:, 2 * rig.n_dof :]
-        else:
-            force = np.asarray(self.creep(nu, loads)[0], dtype=float)
-        span = max(0.05, 4.0 * float(np.max(np.abs(point.creepage))))
-        outside = bool(
-            np.any(nu < point.creepage.min() - span) or np.any(nu > point.creepage.max() + span)
-        )
-        return TimeHistory(
-            time=t,
-            state=z,
-            shaker_force=shaker,
-            wheel_velocity=vel,
-            creepage=nu,
-            creep_force=force,
-            normal_force=loads,
-            reference_speed=point.reference_speed,
-            time_step=self.time_step,
-            steps=steps,
-            stations=tuple(c.station for c in rig.contacts),
-            out_of_table=outside,
-        )
-
-    def rhs(self, excitation: Excitation) -> Callable[[float, np.ndarray], np.ndarray]:
-        """Right-hand side of the same model with the exact creep law (for solve_ivp checks)."""
-        rig, point = self.rig, self.point
-        n = rig.n_dof
-        r, v = rig.radii, rig.speed
-        minv = 1.0 / np.diag(rig.mass)
-        b = rig.contact_map
-        relax = rig.relaxation_length > 0.0
-
-        def fun(t: float, z: np.ndarray) -> np.ndarray:
-            x, xd = z[:n], z[n : 2 * n]
-            vel = b @ xd
-            nu = point.creepage + r * vel / v
-            load = rig.loads + rig.shaker_gain * float(excitation.force(t))
-            f_ss = np.asarray(self.creep(nu, load)[0], dtype=float)
-            f = point.force + z[2 * n :] if relax else f_ss
-            torque = b.T @ (-r * (f - point.force))
-            acc = minv * (-rig.stiffness @ x - rig.damping @ xd + torque)
-            out = [xd, acc]
-            if relax:
-                out.append(v / rig.relaxation_length * (f_ss - f))
-            return np.concatenate(out)
-
-        return fun
-
-    def jacobian(self, excitation: Excitation) -> Callable[[float, np.ndarray], np.ndarray]:
-        """Jacobian of :meth:`rhs` (the linear part with the local creep slope beta(nu))."""
-        rig, point, space = self.rig, self.point, self.space
-        r, v = rig.radii, rig.speed
-
-        def jac(t: float, z: np.ndarray) -> np.ndarray:
-            vel = space.velocity_map @ z
-            nu = point.creepage + r * vel / v
-            load = rig.loads + rig.shaker_gain * float(excitation.force(t))
-            slope = np.asarray(self.creep(nu, load)[1], dtype=float) - point.beta
-            du = space.input_scale * slope * r / v
-            return space.a + space.p @ (du[:, None] * space.velocity_map)
-
-        return jac
-
-    def radau_reference(self, excitation: Excitation, t_eval: np.ndarray) -> np.ndarray:
-        """Reference solution by ``scipy.integrate.solve_ivp`` (Radau, rtol 1e-7, atol 1e-12,
-        analytic Jacobian) from rest: the state at ``t_eval`` [s], shape (n_state, n_t)."""
-        from scipy.integrate import solve_ivp
-
-        ref = solve_ivp(
-            self.rhs(excitation),
-            (0.0, float(t_eval[-1])),
-            np.zeros(self.space.a.shape[0]),
-            method="Radau",
-            rtol=1e-7,
-            atol=1e-12,
-            t_eval=t_eval,
-            jac=self.jacobian(excitation),
-        )
-        if not ref.success:
-            raise FloatingPointError(f"Radau reference failed: {ref.message}")
-        return ref.y
-
-
-def prepare(rig: RigModel, creep: CreepFunction, *, time_step: float = 5.0e-5) -> Simulation:
-    """Operating point, linearised state space and the integrator's step for ``rig``."""
-    point = operating_point(rig, creep)
-    return Simulation(rig, creep, point, state_space(rig, point), float(time_step))
-
-
 def mechanical_energy(rig: RigModel, state: np.ndarray) -> np.ndarray:
     """Kinetic plus strain energy of the deviations ``x, x'`` (rows of ``state``). [J]"""
     n = rig.n_dof
@@ -712,7 +408,8 @@ def linear_velocity_response(
 
     Linearised creep at the operating point, ``dF = (alpha dN + beta dnu) / (1 + j omega L/V)``,
     ``dnu = r j omega dtheta / V``, closed around the core's rotational receptance H between the
-    contact stations with the absorbers coupled (:func:`dvatool.model.receptance.coupled_receptance`):
+    contact stations with the absorbers coupled
+    (:func:`dvatool.model.receptance.coupled_receptance`):
 
         (I + (j omega / V) H R B R / (1 + j omega L / V)) dtheta = -H R alpha s / (1 + ...)
 
