@@ -64,7 +64,7 @@ _LAZY = {
     "make_study": "dvatool.sensitivity.study",
     "sweep": "dvatool.sensitivity.study",
     "monte_carlo": "dvatool.sensitivity.study",
-    "scale_config_document": "dvatool.scaling.rules",
+    "scale_config_document": "dvatool.scaling.scale",
     "run_corrugation": "dvatool.corrugation.run",
     "rig_setup": "dvatool.simulate.run",
     "run_cases": "dvatool.simulate.run",

@@ -8,7 +8,7 @@ import numpy as np
 from dvatool.config import parse_config, read_toml
 from dvatool.corrugation.run import build_corrugation
 from dvatool.model.wheelset import TWO_PI
-from dvatool.scaling.rules import scale_config_document
+from dvatool.scaling.scale import scale_config_document
 from tests.conftest import CONFIGS
 
 E = 0.25

@@ -18,8 +18,9 @@ from hypothesis import strategies as st
 from dvatool.config import parse_config, read_toml
 from dvatool.design.report import DesignReport
 from dvatool.design.run import build_model, run_design
-from dvatool.scaling.rules import TABLE, mismatches, numeric_leaves, scale_config_document
-from dvatool.scaling.rules import scale_result_document as scale_json
+from dvatool.scaling.rules import TABLE
+from dvatool.scaling.scale import mismatches, numeric_leaves, scale_config_document
+from dvatool.scaling.scale import scale_result_document as scale_json
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 NAMES = ["metro_wheelset.toml", "ltn_inrets_bench.toml", "ltn_inrets_bench_realised.toml"]

@@ -13,7 +13,7 @@ from dvatool.cli import app
 from dvatool.config import load_config, parse_config
 from dvatool.design.report import DesignReport
 from dvatool.design.run import run_design
-from dvatool.scaling.rules import numeric_leaves
+from dvatool.scaling.scale import numeric_leaves
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 METRO = CONFIGS / "metro_wheelset.toml"

@@ -16,11 +16,13 @@ from typing import Annotated, Any, Literal
 import pytest
 from pydantic import BaseModel
 
+from dvatool import units
 from dvatool.config import Config, load_config, parse_config
 from dvatool.design.report import DesignReport, ModesReport
 from dvatool.design.run import build_model, run_design
 from dvatool.scaling import rules as scaling
-from dvatool.scaling.rules import ANY, ITEM, TABLE, numeric_leaves, pattern_segments, pattern_text
+from dvatool.scaling.rules import ANY, ITEM, TABLE, pattern_segments, pattern_text
+from dvatool.scaling.scale import numeric_leaves, scale_tree, with_dimensional_defaults
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
@@ -118,25 +120,25 @@ def test_no_stale_input_rules():
 
 def test_exponents_are_those_of_physics_md_section_5():
     expected = {
-        scaling.LENGTH: 1,
-        scaling.MASS: 3,
-        scaling.INERTIA: 5,
-        scaling.TORSIONAL_STIFFNESS: 3,
-        scaling.TORSIONAL_DAMPING: 4,
-        scaling.LINEAR_STIFFNESS: 1,
-        scaling.LINEAR_DAMPING: 2,
-        scaling.FORCE: 2,
-        scaling.TORQUE: 3,
-        scaling.FREQUENCY: -1,
-        scaling.ANGULAR_SPEED: -1,
-        scaling.TIME: 1,
-        scaling.SPEED: 0,
-        scaling.MODULUS: 0,
-        scaling.DENSITY: 0,
-        scaling.LINEAR_RECEPTANCE: -1,
-        scaling.ROTATIONAL_RECEPTANCE: -3,
-        scaling.RATIO: 0,
-        scaling.COUNT: 0,
+        units.LENGTH: 1,
+        units.MASS: 3,
+        units.INERTIA: 5,
+        units.TORSIONAL_STIFFNESS: 3,
+        units.TORSIONAL_DAMPING: 4,
+        units.LINEAR_STIFFNESS: 1,
+        units.LINEAR_DAMPING: 2,
+        units.FORCE: 2,
+        units.TORQUE: 3,
+        units.FREQUENCY: -1,
+        units.ANGULAR_SPEED: -1,
+        units.TIME: 1,
+        units.SPEED: 0,
+        units.MODULUS: 0,
+        units.DENSITY: 0,
+        units.LINEAR_RECEPTANCE: -1,
+        units.ROTATIONAL_RECEPTANCE: -3,
+        units.RATIO: 0,
+        units.COUNT: 0,
     }
     got = {d: d.exponent for d in expected}
     assert got == expected
@@ -162,15 +164,15 @@ def test_pattern_segments_round_trip():
 
 def test_lookup_by_location():
     table = TABLE.scope("toml")
-    assert table.lookup(("wheelset", "modes", 2, "frequency")).dimension is scaling.FREQUENCY
-    assert table.lookup(("wheelset", "modes", 0, "shape", "gear")).dimension is scaling.SHAPE
-    assert table.lookup(("wheelset", "damping", "ratios", 3)).dimension is scaling.DAMPING_RATIO
+    assert table.lookup(("wheelset", "modes", 2, "frequency")).dimension is units.FREQUENCY
+    assert table.lookup(("wheelset", "modes", 0, "shape", "gear")).dimension is units.SHAPE
+    assert table.lookup(("wheelset", "damping", "ratios", 3)).dimension is units.DAMPING_RATIO
     assert table.lookup(("wheelset", "modes", "x", "frequency")) is None  # not an index
     assert table.lookup(("wheelset", "nonsense")) is None
 
 
 def test_duplicate_rule_is_refused():
-    rule = scaling.Rule("toml", "wheelset.rolling_radius", scaling.LENGTH)
+    rule = scaling.Rule("toml", "wheelset.rolling_radius", units.LENGTH)
     with pytest.raises(ValueError, match="twice"):
         scaling.ScalingTable((rule, rule))
 
@@ -223,12 +225,12 @@ def test_receptance_csv_columns_have_exponents():
 def test_defaults_that_scale_are_written_out():
     """A default that scales must appear in the scaled file, else it would come back unscaled."""
     rules = (
-        scaling.Rule("toml", "a.x", scaling.LENGTH),
-        scaling.Rule("toml", "a.length", scaling.LENGTH),
-        scaling.Rule("toml", "a.bore", scaling.LENGTH),
-        scaling.Rule("toml", "a.ratio", scaling.RATIO),
-        scaling.Rule("toml", "b[].force", scaling.FORCE),
-        scaling.Rule("toml", "c.count", scaling.COUNT),
+        scaling.Rule("toml", "a.x", units.LENGTH),
+        scaling.Rule("toml", "a.length", units.LENGTH),
+        scaling.Rule("toml", "a.bore", units.LENGTH),
+        scaling.Rule("toml", "a.ratio", units.RATIO),
+        scaling.Rule("toml", "b[].force", units.FORCE),
+        scaling.Rule("toml", "c.count", units.COUNT),
     )
     table = scaling.ScalingTable(rules)
     raw = {"a": {"x": 1.0}, "b": [{}, {"force": 2.0}]}
@@ -238,9 +240,9 @@ def test_defaults_that_scale_are_written_out():
         "c": {"count": 10},
         "name": "text",
     }
-    got = scaling.with_dimensional_defaults(raw, full, table)
+    got = with_dimensional_defaults(raw, full, table)
     assert got == {"a": {"x": 1.0, "length": 2.0}, "b": [{"force": 40.0}, {"force": 2.0}]}
-    scaled, problems = scaling.scale_tree(got, 0.5, table)
+    scaled, problems = scale_tree(got, 0.5, table)
     assert not problems
     assert scaled == {"a": {"x": 0.5, "length": 1.0}, "b": [{"force": 10.0}, {"force": 0.5}]}
 
@@ -248,7 +250,7 @@ def test_defaults_that_scale_are_written_out():
 def test_scale_tree_reports_keys_without_rule_and_keeps_types():
     table = TABLE.scope("toml")
     doc = {"wheelset": {"rolling_radius": 1, "shafts": [{"elements": 10, "spin": 3.0}]}}
-    scaled, problems = scaling.scale_tree(doc, 0.5, table)
+    scaled, problems = scale_tree(doc, 0.5, table)
     assert [p.render("f.toml") for p in problems] == [
         "f.toml: wheelset.shafts[0].spin: no scaling exponent for this key "
         "(dvatool scale --explain)"

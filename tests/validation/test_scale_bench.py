@@ -19,7 +19,7 @@ import pytest
 
 from dvatool.config import parse_config, read_toml
 from dvatool.design.run import build_model, run_design
-from dvatool.scaling.rules import scale_config_document
+from dvatool.scaling.scale import scale_config_document
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 SOURCE = "seed Table 1 via physics.md §2 (metro x 1/4 = LTN-INRETS bench)"

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Annotated
@@ -10,11 +9,9 @@ from typing import Annotated
 import typer
 
 from dvatool.cli.common import fail_input, info, output
-from dvatool.config import ConfigError, Problem, read_toml, show_value, toml_text
+from dvatool.config import ConfigError
 from dvatool.io.files import atomic_write_text
-from dvatool.io.render import OutputFormat, to_json
-
-KINDS = {".toml": "input", ".json": "results", ".csv": "receptance"}
+from dvatool.io.render import OutputFormat
 
 
 def parse_factor(text: str) -> float:
@@ -32,77 +29,6 @@ def parse_factor(text: str) -> float:
         shown = text if text.strip() else '""'
         fail_input([f"--factor: expected a length factor > 0 such as 0.25, 4 or 1/4 (got {shown})"])
     return value
-
-
-def _read_text(path: Path) -> str:
-    name = str(path)
-    if path.is_dir():
-        raise ConfigError(name, [Problem("", "is a folder, not a file")])
-    try:
-        return path.read_bytes().decode("utf-8")
-    except FileNotFoundError:
-        raise ConfigError(name, [Problem("", "no such file")]) from None
-    except OSError as exc:
-        raise ConfigError(name, [Problem("", f"cannot be read ({exc.strerror})")]) from None
-    except UnicodeDecodeError as exc:
-        raise ConfigError(
-            name, [Problem("", f"is not UTF-8 text (bad byte at offset {exc.start})")]
-        ) from None
-
-
-def scaled_text(file: Path, factor: float) -> tuple[str, str]:
-    """The scaled file's text and what was scaled (for the message). Raises ConfigError."""
-    from dvatool.scaling.rules import (
-        TABLE,
-        numeric_leaves,
-        provenance_text,
-        scale_config_document,
-        scale_csv_text,
-        scale_result_document,
-    )
-
-    kind = KINDS.get(file.suffix.lower())
-    name = str(file)
-    if kind == "input":
-        scaled = scale_config_document(read_toml(file), factor, file=name)
-        header = [
-            "S" + provenance_text(name, factor)[1:] + ".",
-            "Lengths x e, masses x e^3, polar inertias x e^5, torsional stiffness x e^3, torsional",
-            "damping x e^4, frequencies x 1/e; speeds, ratios, moduli and densities unchanged",
-            "(physics.md §5, seed §5.1; dvatool scale --explain). Comments of the source are not",
-            "carried over.",
-        ]
-        text = toml_text(scaled, header)
-        table = TABLE.scope("toml")
-    elif kind == "results":
-        try:
-            data = json.loads(_read_text(file))
-        except json.JSONDecodeError as exc:
-            where = f"line {exc.lineno}, column {exc.colno}"
-            raise ConfigError(name, [Problem(where, f"invalid JSON: {exc.msg}")]) from None
-        scaled = scale_result_document(data, factor, file=name)
-        text = to_json(scaled)
-        table = TABLE.scope("json")
-    elif kind == "receptance":
-        text = scale_csv_text(_read_text(file), factor, file=name)
-        return text, f"{text.count(chr(10)) - 2} rows"
-    else:
-        raise ConfigError(
-            name,
-            [
-                Problem(
-                    "",
-                    f"unknown file type {show_value(file.suffix or '(none)')}: expected .toml "
-                    "(input), .json (design or modes results) or .csv (receptance)",
-                )
-            ],
-        )
-    count = sum(
-        1
-        for loc, _ in numeric_leaves(scaled)
-        if (rule := table.lookup(loc)) is not None and rule.dimension.exponent != 0
-    )
-    return text, f"{count} values scaled"
 
 
 def scale(
@@ -143,7 +69,7 @@ def scale(
     """
     e = parse_factor(factor) if factor is not None else None
     if explain:
-        from dvatool.scaling.rules import ScalingReport
+        from dvatool.scaling.report import ScalingReport
 
         if file is not None:
             fail_input(["--explain prints the whole table and takes no FILE"])
@@ -158,6 +84,8 @@ def scale(
             fail_input([f"{out}: is a folder; --out names the scaled file"])
         if out.exists() and not force:
             fail_input([f"{out}: exists; use --force to overwrite it"])
+    from dvatool.scaling.scale import scaled_text
+
     try:
         text, what = scaled_text(file, e)
     except ConfigError as exc:
