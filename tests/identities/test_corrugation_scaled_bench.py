@@ -9,7 +9,7 @@ from dvatool.config import parse_config
 from dvatool.corrugation.run import build_corrugation
 from dvatool.io.toml import read_toml
 from dvatool.model.wheelset import TWO_PI
-from dvatool.scaling.rules import scale_config_document
+from dvatool.scaling.scale import scale_config_document
 from tests.conftest import CONFIGS
 
 E = 0.25
