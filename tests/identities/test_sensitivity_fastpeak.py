@@ -14,8 +14,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from dvatool.design.absorber import equal_peak_design
-from dvatool.model import fastpeak as fp
+from dvatool.model.batch_receptance import receptance, receptance_derivatives
+from dvatool.model.design_batch import DesignBatch, PeakSystem
+from dvatool.model.fastpeak import band_peaks, pole_seeds
 from dvatool.model.peaks import band_edges, find_peak
+from dvatool.model.poles import coupled_poles
 from dvatool.model.receptance import rolling_receptance
 from dvatool.model.wheelset import modal_model
 
@@ -50,7 +53,7 @@ def _reference_db(model, ja, ka, ca, eta, lo, hi, zmin, stations=None):
 
 def _batch(model, ja, ka, ca, eta):
     row = lambda a: np.asarray(a, dtype=float)[None, :]  # noqa: E731
-    return fp.DesignBatch(
+    return DesignBatch(
         row(ja), row(ka), row(ca), row(eta), row(model.omega), row(model.damping_ratios)
     )
 
@@ -95,10 +98,10 @@ def test_peak_finder_matches_dense_grid(d):
     model, ja, ka, ca, eta, zmin, stations = _design(d)
     lo, hi = band_edges(model, 1)
     p0, p1 = _reference_db(model, ja, ka, ca, eta, lo, hi, zmin, stations)
-    system = fp.PeakSystem.from_model(model, 0, stations)
+    system = PeakSystem.from_model(model, 0, stations)
     batch = _batch(model, ja, ka, ca, eta)
-    with_abs = fp.band_peaks(system, batch, lo, hi)
-    without = fp.band_peaks(system, batch.without_absorbers(), lo, hi)
+    with_abs = band_peaks(system, batch, lo, hi)
+    without = band_peaks(system, batch.without_absorbers(), lo, hi)
     assert 20 * np.log10(with_abs.magnitude[0] / p1) == pytest.approx(0.0, abs=TOL_DB)
     assert 20 * np.log10(without.magnitude[0] / p0) == pytest.approx(0.0, abs=TOL_DB)
 
@@ -109,11 +112,11 @@ def test_tracked_poles_match_dense_grid(d, dj, dk, dc):
     """The fast path: poles tracked from a nominal design (Newton on 1/R), then refined."""
     model, ja, ka, ca, eta, zmin, stations = _design(d)
     lo, hi = band_edges(model, 1)
-    system = fp.PeakSystem.from_model(model, 0, stations)
-    seeds = fp.pole_seeds(system, _batch(model, ja, ka, ca, eta))
+    system = PeakSystem.from_model(model, 0, stations)
+    seeds = pole_seeds(system, _batch(model, ja, ka, ca, eta))
     ja2, ka2, ca2 = ja * dj, ka * dk, ca * dc
     _, p1 = _reference_db(model, ja2, ka2, ca2, eta, lo, hi, min(zmin, zmin * dc), stations)
-    peak = fp.band_peaks(system, _batch(model, ja2, ka2, ca2, eta), lo, hi, seeds=seeds)
+    peak = band_peaks(system, _batch(model, ja2, ka2, ca2, eta), lo, hi, seeds=seeds)
     assert 20 * np.log10(peak.magnitude[0] / p1) == pytest.approx(0.0, abs=TOL_DB)
 
 
@@ -127,12 +130,12 @@ def test_light_damping_and_coincident_poles():
     ca = 1e-4 * 2 * np.sqrt(ka * ja)  # absorber damping ratio 1e-4
     lo, hi = band_edges(model, 1)
     _, p1 = _reference_db(model, ja, ka, ca, eta, lo, hi, 1e-4)
-    system = fp.PeakSystem.from_model(model, 0, [1])
+    system = PeakSystem.from_model(model, 0, [1])
     batch = _batch(model, ja, ka, ca, eta)
-    poles = fp.coupled_poles(system, batch)[0]
+    poles = coupled_poles(system, batch)[0]
     near = np.sort(poles[(poles.real > lo) & (poles.real < hi)].real)
     assert near.size == 2 and np.diff(near)[0] / near[0] < 0.01
-    peak = fp.band_peaks(system, batch, lo, hi)
+    peak = band_peaks(system, batch, lo, hi)
     assert 20 * np.log10(peak.magnitude[0] / p1) == pytest.approx(0.0, abs=TOL_DB)
 
 
@@ -140,12 +143,12 @@ def test_derivatives_match_finite_differences():
     model = _host(200.0, 2.0, 0.01, 0.01, 0.8)
     ja, ka, ca = equal_peak_design(model.effective_inertia(1, "d"), 200.0, 0.03)
     batch = _batch(model, [ja], [ka], [ca], [0.1])
-    system = fp.PeakSystem.from_model(model, 0, [1])
+    system = PeakSystem.from_model(model, 0, [1])
     w = np.array([1200.0])
-    r, r1, r2 = fp.receptance_derivatives(system, w, batch)
+    r, r1, r2 = receptance_derivatives(system, w, batch)
     ref = rolling_receptance(model, w, 0, [1], [ja], [ka], [ca], [0.1])
     h = 1e-2
-    rp, rm = (fp.receptance(system, w + s, batch) for s in (h, -h))
+    rp, rm = (receptance(system, w + s, batch) for s in (h, -h))
     assert r[0] == pytest.approx(ref[0], rel=1e-12)
     assert r1[0] == pytest.approx((rp - rm)[0] / (2 * h), rel=1e-6)
     assert r2[0] == pytest.approx((rp - 2 * r + rm)[0] / h**2, rel=1e-4)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from dvatool.design.run import run_design
-from dvatool.model import fastpeak as fp
+from dvatool.model.batch_receptance import ReceptanceKernel
 from dvatool.sensitivity import study as se
 
 
@@ -15,13 +15,13 @@ def test_few_evaluations_per_design(bench_config, monkeypatch):
     result = run_design(bench_config)
     study = se.make_study(result.model, result.station, result.absorbers)
     counts = {0: 0, 1: 0, 2: 0}
-    evaluate = fp._Kernel.evaluate
+    evaluate = ReceptanceKernel.evaluate
 
     def counting(self, w, order):
         counts[order] += np.size(w)
         return evaluate(self, w, order)
 
-    monkeypatch.setattr(fp._Kernel, "evaluate", counting)
+    monkeypatch.setattr(ReceptanceKernel, "evaluate", counting)
     dists = [
         se.distribution(se.parameter("inertia"), uniform=0.02),
         se.distribution(se.parameter("stiffness"), uniform=0.1),

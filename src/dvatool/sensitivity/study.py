@@ -28,16 +28,9 @@ from typing import Any
 import numpy as np
 
 from dvatool.design.absorber import Absorber
-from dvatool.model.fastpeak import (
-    BandPeak,
-    DesignBatch,
-    PeakSystem,
-    PoleSeeds,
-    RingSpring,
-    band_peaks,
-    pole_seeds,
-    receptance,
-)
+from dvatool.model.batch_receptance import receptance
+from dvatool.model.design_batch import DesignBatch, PeakSystem, RingSpring
+from dvatool.model.fastpeak import BandPeak, PoleSeeds, band_peaks, pole_seeds
 from dvatool.model.wheelset import TWO_PI, TorsionModel
 
 CHUNK = 16_384  # designs per chunk: bounds memory; also the Monte Carlo sampling block
