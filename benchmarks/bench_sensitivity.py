@@ -3,7 +3,7 @@
 Run: ``python benchmarks/bench_sensitivity.py [--samples 1000000] [--workers 2]``.
 
 Prints, in the same run:
-- designs per second of ``dvatool.sensitivity.study.monte_carlo`` on the bench config with the first
+- designs per second of ``dvatool.sensitivity.run.monte_carlo`` on the bench config with the first
   absorber (A1, mode 1) scattered: inertia +-2 %, stiffness +-10 %, damping +-20 % (uniform),
   the host and A2 as designed ("one absorber perturbed");
 - the same with the config's own [sensitivity.scatter] (host frequency scattered too: the
@@ -14,7 +14,7 @@ Prints, in the same run:
   between the two on the same designs;
 - the peak resident memory of the main process and of the largest worker process (bounded:
   designs are evaluated in chunks of 16,384; runs of >= 4 chunks go to forked worker
-  processes, see ``dvatool.sensitivity.study.evaluate_chunks``).
+  processes, see ``dvatool.sensitivity.run.evaluate_chunks``).
 
 Timings are noisy when other jobs share the cores: the ratio, measured in the same run, is the
 number to compare; the load average is printed.
@@ -39,6 +39,7 @@ from dvatool.config import load_config
 from dvatool.design.absorber import absorber_arrays
 from dvatool.design.run import run_design
 from dvatool.model.receptance import rolling_receptance
+from dvatool.sensitivity import run as sr
 from dvatool.sensitivity import study as se
 
 BENCH = Path(__file__).resolve().parents[1] / "configs" / "ltn_inrets_bench.toml"
@@ -86,10 +87,10 @@ def main() -> None:
         se.distribution(se.parameter("damping"), uniform=0.2),
     ]
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
-    print(f"bench config, mode 1, absorber A1 scattered; chunks of {se.CHUNK} designs")
+    print(f"bench config, mode 1, absorber A1 scattered; chunks of {sr.CHUNK} designs")
 
-    se.monte_carlo(study, one_absorber, 20_000, seed=1, workers=args.workers)  # warm-up
-    mc = se.monte_carlo(study, one_absorber, args.samples, seed=1, workers=args.workers)
+    sr.monte_carlo(study, one_absorber, 20_000, seed=1, workers=args.workers)  # warm-up
+    mc = sr.monte_carlo(study, one_absorber, args.samples, seed=1, workers=args.workers)
     fast_rate = mc.samples / mc.seconds
     print(
         f"fast  : {mc.samples:>9,d} designs in {mc.seconds:6.2f} s = {fast_rate:12,.0f} designs/s "
@@ -105,7 +106,7 @@ def main() -> None:
         if (v := getattr(scatter, k)) is not None
     ]
     n_cfg = max(args.samples // 4, 1)
-    mc2 = se.monte_carlo(study, cfg_dists, n_cfg, seed=1, workers=args.workers)
+    mc2 = sr.monte_carlo(study, cfg_dists, n_cfg, seed=1, workers=args.workers)
     print(
         f"fast  : {mc2.samples:>9,d} designs in {mc2.seconds:6.2f} s = "
         f"{mc2.samples / mc2.seconds:12,.0f} designs/s with the config's scatter (host frequency "
@@ -117,7 +118,7 @@ def main() -> None:
     batch = study.batch(n)
     for dist in one_absorber:
         batch = dist.parameter.apply(study, batch, dist.sample(rng, (n,)))
-    fast = se.evaluate(study, batch).peak_attenuation_db
+    fast = sr.evaluate(study, batch).peak_attenuation_db
     slow, loop_seconds = loop_baseline(study, result, batch, args.grid)
     loop_rate = n / loop_seconds
     print(

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from dvatool.design.run import run_design
+from dvatool.sensitivity import run as sr
 from dvatool.sensitivity import study as se
 
 
@@ -23,7 +24,7 @@ def study(bench):
 def test_sweep_through_design_point_is_the_design(bench, study, name):
     """Factor 1 of every parameter is the designed wheelset: same band-peak attenuation as
     ``dvatool design`` (core peak finder, grid + Brent) to 1e-6 dB."""
-    sw = se.sweep(study, [se.parameter(name)], [np.array([0.9, 1.0, 1.1])])
+    sw = sr.sweep(study, [se.parameter(name)], [np.array([0.9, 1.0, 1.1])])
     expected = bench.modes[0].attenuation_db
     assert sw.metrics.peak_attenuation_db[1] == pytest.approx(expected, abs=1e-6)
     assert sw.design.peak_attenuation_db[0] == pytest.approx(expected, abs=1e-6)
@@ -33,7 +34,7 @@ def test_sweep_through_design_point_is_the_design(bench, study, name):
 
 
 def test_map_through_design_point_is_the_design(bench, study):
-    sw = se.sweep(
+    sw = sr.sweep(
         study,
         [se.parameter("inertia"), se.parameter("stiffness")],
         [np.array([0.8, 1.0]), np.array([1.0, 1.2, 1.4])],
@@ -47,7 +48,7 @@ def test_map_through_design_point_is_the_design(bench, study):
 def test_second_mode_study(bench):
     study2 = se.make_study(bench.model, bench.station, bench.absorbers, mode=2)
     assert study2.perturbed == (1,)
-    sw = se.sweep(study2, [se.parameter("stiffness")], [np.array([1.0])])
+    sw = sr.sweep(study2, [se.parameter("stiffness")], [np.array([1.0])])
     assert sw.metrics.peak_attenuation_db[0] == pytest.approx(
         bench.modes[1].attenuation_db, abs=1e-6
     )
@@ -55,7 +56,7 @@ def test_second_mode_study(bench):
 
 def test_resonance_metric_is_attenuation_at_the_peak_without_absorber(bench, study):
     """At the design point, |R0(f_r)| / |R(f_r)| evaluated with the core receptance."""
-    sw = se.sweep(study, [se.parameter("inertia")], [np.array([1.0])])
+    sw = sr.sweep(study, [se.parameter("inertia")], [np.array([1.0])])
     f_r = sw.metrics.resonance_frequency_hz[0]
     r0 = abs(bench.receptance(np.array([f_r]), with_absorbers=False)[0])
     r1 = abs(bench.receptance(np.array([f_r]), with_absorbers=True)[0])
@@ -69,8 +70,8 @@ def test_zero_scatter_yield_is_zero_or_one(study, bench):
         se.distribution(se.parameter("frequency"), normal=0.0),
     ]
     design = bench.modes[0].attenuation_db
-    below = se.monte_carlo(study, dists, 50, threshold_db=design - 0.1)
-    above = se.monte_carlo(study, dists, 50, threshold_db=design + 0.1)
+    below = sr.monte_carlo(study, dists, 50, threshold_db=design - 0.1)
+    above = sr.monte_carlo(study, dists, 50, threshold_db=design + 0.1)
     assert below.yield_() == 1.0
     assert above.yield_() == 0.0
     assert np.ptp(below.metrics.peak_attenuation_db) == pytest.approx(0.0, abs=1e-9)
@@ -81,9 +82,9 @@ def test_monte_carlo_is_reproducible_with_a_seed(study):
         se.distribution(se.parameter("stiffness"), uniform=0.1),
         se.distribution(se.parameter("frequency"), normal=0.02),
     ]
-    a = se.monte_carlo(study, dists, 3000, seed=7)
-    b = se.monte_carlo(study, dists, 3000, seed=7, workers=2)
-    c = se.monte_carlo(study, dists, 3000, seed=8)
+    a = sr.monte_carlo(study, dists, 3000, seed=7)
+    b = sr.monte_carlo(study, dists, 3000, seed=7, workers=2)
+    c = sr.monte_carlo(study, dists, 3000, seed=8)
     np.testing.assert_array_equal(a.metrics.peak_attenuation_db, b.metrics.peak_attenuation_db)
     assert a.percentiles() == b.percentiles()
     assert not np.array_equal(a.metrics.peak_attenuation_db, c.metrics.peak_attenuation_db)
@@ -101,9 +102,9 @@ def test_monte_carlo_samples_respect_their_distribution(study):
 def test_threshold_interval_interpolates():
     v = np.array([0.5, 1.0, 1.5])
     a = np.array([10.0, 20.0, 10.0])
-    assert se.threshold_interval(v, a, 15.0, 1.0) == (0.75, 1.25)
-    assert se.threshold_interval(v, a, 5.0, 1.0) == (None, None)  # never crosses
-    assert se.threshold_interval(v, a, 25.0, 1.0) == (None, None)
+    assert sr.threshold_interval(v, a, 15.0, 1.0) == (0.75, 1.25)
+    assert sr.threshold_interval(v, a, 5.0, 1.0) == (None, None)  # never crosses
+    assert sr.threshold_interval(v, a, 25.0, 1.0) == (None, None)
 
 
 def test_fast_path_equals_eigenvalue_path_on_scattered_bench(study):

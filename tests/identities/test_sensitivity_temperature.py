@@ -2,8 +2,8 @@
 
 The fast evaluator (poles of the spring frozen at the pole frequency, then Newton on |R|^2
 with the true k*(omega, T)) is checked against a dense grid of the core ring receptance
-(:func:`dvatool.ring.mounted.receptance_with_rings`, 20,000 log-spaced points over the band), and the
-design point against ``dvatool ring`` (:func:`dvatool.ring.run.run_rings`).
+(:func:`dvatool.ring.mounted.receptance_with_rings`, 20,000 log-spaced points over the band),
+and the design point against ``dvatool ring`` (:func:`dvatool.ring.run.run_rings`).
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from dvatool.config import load_config
 from dvatool.materials.models import material_library
 from dvatool.model.peaks import band_edges
 from dvatool.ring.mounted import Mounted, receptance_with_rings
+from dvatool.sensitivity import run as sr
 from dvatool.sensitivity import study as se
 
 RING = Path(__file__).resolve().parents[2] / "configs" / "ltn_inrets_bench_ring.toml"
@@ -34,12 +35,12 @@ def test_sweep_at_design_temperature_is_dvatool_ring(ring_case):
     ring's own temperature sweep to 1e-4 dB at every one of its temperatures."""
     study, rings = ring_case
     expected = rings.modes[0].attenuation_db
-    sw = se.sweep(study, [se.parameter("temperature")], [np.array([rings.temperature])])
+    sw = sr.sweep(study, [se.parameter("temperature")], [np.array([rings.temperature])])
     assert sw.metrics.peak_attenuation_db[0] == pytest.approx(expected, abs=1e-6)
     assert sw.design.peak_attenuation_db[0] == pytest.approx(expected, abs=1e-6)
     points = rings.designs[0].sweep
     temps = np.array([p.temperature for p in points])
-    sw = se.sweep(study, [se.parameter("temperature")], [temps])
+    sw = sr.sweep(study, [se.parameter("temperature")], [temps])
     ring_db = np.array([p.attenuation_db for p in points])
     np.testing.assert_allclose(sw.metrics.peak_attenuation_db, ring_db, atol=1e-4)
 
@@ -72,13 +73,13 @@ def test_fast_ring_peak_matches_dense_grid(ring_case, temperature, stiffness, in
     batch = se.parameter("inertia").apply(study, batch, np.array([inertia]))
     batch = se.parameter("stiffness").apply(study, batch, np.array([stiffness]))
     batch = se.parameter("damping").apply(study, batch, np.array([stiffness]))
-    fast = se.evaluate(study, batch).peak_attenuation_db[0]
+    fast = sr.evaluate(study, batch).peak_attenuation_db[0]
     assert fast == pytest.approx(_dense_db(study, rings, temperature, stiffness, inertia), abs=0.01)
 
 
 def test_temperature_map_and_monte_carlo(ring_case):
     study, rings = ring_case
-    sw = se.sweep(
+    sw = sr.sweep(
         study,
         [se.parameter("temperature"), se.parameter("inertia")],
         [np.array([-20.0, 20.0, 50.0]), np.array([0.9, 1.0])],
@@ -88,14 +89,14 @@ def test_temperature_map_and_monte_carlo(ring_case):
         rings.modes[0].attenuation_db, abs=1e-6
     )
     fixed = se.distribution(se.parameter("temperature"), uniform=(20.0, 20.0))
-    mc = se.monte_carlo(study, [fixed], 40, threshold_db=rings.modes[0].attenuation_db - 0.01)
+    mc = sr.monte_carlo(study, [fixed], 40, threshold_db=rings.modes[0].attenuation_db - 0.01)
     assert mc.yield_() == 1.0
     spread = se.distribution(se.parameter("temperature"), uniform=(-20.0, 40.0))
-    a = se.monte_carlo(study, [spread], 300, seed=3)
-    b = se.monte_carlo(study, [spread], 300, seed=3)
+    a = sr.monte_carlo(study, [spread], 300, seed=3)
+    b = sr.monte_carlo(study, [spread], 300, seed=3)
     np.testing.assert_array_equal(a.metrics.peak_attenuation_db, b.metrics.peak_attenuation_db)
     # every sample lies between the sweep's extremes over [-20, 40] degC
-    grid = se.sweep(study, [se.parameter("temperature")], [np.linspace(-20.0, 40.0, 61)])
+    grid = sr.sweep(study, [se.parameter("temperature")], [np.linspace(-20.0, 40.0, 61)])
     att = grid.metrics.peak_attenuation_db
     assert a.metrics.peak_attenuation_db.min() >= att.min() - 0.01
     assert a.metrics.peak_attenuation_db.max() <= att.max() + 0.01
@@ -107,7 +108,7 @@ def test_temperature_refused_without_a_ring(bench_config):
     bench = run_design(bench_config)
     study = se.make_study(bench.model, bench.station, bench.absorbers)
     with pytest.raises(se.SensitivityError, match="needs a ring material"):
-        se.sweep(study, [se.parameter("temperature")], [np.array([0.0, 20.0])])
+        sr.sweep(study, [se.parameter("temperature")], [np.array([0.0, 20.0])])
 
 
 def test_batch_monte_carlo_of_a_ring_config_studies_the_ring(tmp_path):

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from dvatool.design.run import run_design
+from dvatool.sensitivity import run as sr
 from dvatool.sensitivity import study as se
 
 FACTORS = np.array([0.5, 0.8, 1.2, 1.5])
@@ -28,7 +29,7 @@ def study(bench_config):
 
 @pytest.mark.parametrize("name", sorted(PINNED))
 def test_pinned_sweeps(study, name):
-    sw = se.sweep(study, [se.parameter(name)], [FACTORS])
+    sw = sr.sweep(study, [se.parameter(name)], [FACTORS])
     peak, resonance = PINNED[name]
     np.testing.assert_allclose(sw.metrics.peak_attenuation_db, peak, atol=2e-4)
     np.testing.assert_allclose(sw.metrics.resonance_attenuation_db, resonance, atol=2e-4)
@@ -41,7 +42,7 @@ def test_pinned_monte_carlo(study, bench_config):
         for k in type(scatter).model_fields
         if (v := getattr(scatter, k)) is not None
     ]
-    mc = se.monte_carlo(study, dists, 20000, seed=0)
+    mc = sr.monte_carlo(study, dists, 20000, seed=0)
     assert mc.yield_() == pytest.approx(0.99755, abs=2e-4)  # a few samples at 15 dB
     pct = mc.percentiles()
     assert pct["5"] == pytest.approx(16.9635, abs=2e-4)

@@ -38,8 +38,10 @@ def test_sweep_table_and_files(tmp_path):
     )
     assert r.exit_code == 0, r.stderr
     assert "band-peak attenuation [dB]" in r.stdout
-    assert sorted(f.name for f in out.iterdir()) == ["sensitivity.json", "sweep.csv", "sweep.png"]
-    assert (out / "sweep.csv").read_text().count("\n") == 6  # header + 5 points
+    assert sorted(f.name for f in out.iterdir()) == [
+        "sensitivity.json", "sensitivity_sweep.csv", "sweep.png"
+    ]  # fmt: skip
+    assert (out / "sensitivity_sweep.csv").read_text().count("\n") == 6  # header + 5 points
 
 
 def test_map_json_and_files(tmp_path):
@@ -54,7 +56,7 @@ def test_map_json_and_files(tmp_path):
     assert len(p["peak_attenuation_db"]) == 5 and len(p["peak_attenuation_db"][0]) == 5
     assert p["peak_attenuation_db"][2][2] == pytest.approx(20.6627, abs=1e-3)
     assert {f.name for f in out.iterdir()} == {
-        "sensitivity.json", "summary.csv", "map.csv", "map.png"
+        "sensitivity.json", "sensitivity_summary.csv", "sensitivity_map.csv", "map.png"
     }  # fmt: skip
 
 
@@ -75,7 +77,7 @@ def test_monte_carlo_files(tmp_path):
     assert r.exit_code == 0, r.stderr
     assert "yield >= 18 dB" in r.stdout
     assert {f.name for f in out.iterdir()} == {
-        "sensitivity.json", "summary.csv", "histogram.csv", "histogram.png"
+        "sensitivity.json", "sensitivity_summary.csv", "sensitivity_histogram.csv", "histogram.png"
     }  # fmt: skip
 
 

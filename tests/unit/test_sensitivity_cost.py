@@ -6,6 +6,7 @@ import numpy as np
 
 from dvatool.design.run import run_design
 from dvatool.model.batch_receptance import ReceptanceKernel
+from dvatool.sensitivity import run as sr
 from dvatool.sensitivity import study as se
 
 
@@ -28,7 +29,7 @@ def test_few_evaluations_per_design(bench_config, monkeypatch):
         se.distribution(se.parameter("damping"), uniform=0.2),
     ]
     n = 4000
-    mc = se.monte_carlo(study, dists, n, seed=0)
+    mc = sr.monte_carlo(study, dists, n, seed=0)
     assert mc.metrics.exact_poles == 0
     per_design = sum(counts.values()) / n
     assert per_design < 20, counts

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from dvatool.design.run import run_design
+from dvatool.sensitivity import run as sr
 from dvatool.sensitivity import study as se
 
 
@@ -16,10 +17,10 @@ def test_fig8_attenuation_at_resonance_stays_above_15_db(bench_config):
     result = run_design(bench_config)
     study = se.make_study(result.model, result.station, result.absorbers)
     factors = np.linspace(0.5, 1.5, 41)
-    sw = se.sweep(study, [se.parameter("inertia")], [factors])
+    sw = sr.sweep(study, [se.parameter("inertia")], [factors])
     assert np.all(sw.metrics.resonance_attenuation_db >= 15.0), (
         "seed §3.5 / Fig. 8: >= 15 dB at resonance for a wide range of inertia"
     )
     # the stricter band-peak metric keeps 15 dB only from about -15 % upwards
-    lo, hi = se.threshold_interval(factors, sw.metrics.peak_attenuation_db, 15.0, 1.0)
+    lo, hi = sr.threshold_interval(factors, sw.metrics.peak_attenuation_db, 15.0, 1.0)
     assert 0.8 < lo < 0.9 and hi is None

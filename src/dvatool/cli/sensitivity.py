@@ -5,8 +5,7 @@ from __future__ import annotations
 import math
 import threading
 import time
-from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -14,7 +13,10 @@ from dvatool.cli.common import fail_input, guarded, info, load_or_exit, output, 
 from dvatool.cli.design import ConfigPath, FormatOption, OutOption, PlotFormat
 from dvatool.io.render import OutputFormat
 
-DEFAULT_RANGES = {True: (0.5, 1.5), False: (-20.0, 50.0)}  # relative factors / absolute (degC)
+if TYPE_CHECKING:
+    from dvatool.config import Config
+    from dvatool.sensitivity.run import MonteCarlo, Sweep
+    from dvatool.sensitivity.study import Parameter, Study
 
 
 class _ProgressBar:
@@ -148,109 +150,147 @@ def sensitivity(
     Both metrics: the band-peak attenuation (physics.md §2) and the attenuation at the
     resonance frequency of the wheelset without absorber (seed Figure 8).
     """
-    import numpy as np
-
-    from dvatool.design.run import run_design
-    from dvatool.sensitivity import study as se
+    from dvatool.io.files import OutputOptions, write_outputs
+    from dvatool.sensitivity.outputs import outputs
+    from dvatool.sensitivity.report import MonteCarloReport, SweepReport
+    from dvatool.sensitivity.run import default_workers
 
     config = load_or_exit(file)
     name = str(file)
-    parameters = parameter or []
-    if monte_carlo is None and not parameters:
-        fail_input(["give --parameter (a sweep; twice: a map) or --monte-carlo N"])
-    if monte_carlo is not None and parameters:
-        fail_input(
-            ["--monte-carlo takes its parameters from [sensitivity.scatter], not --parameter"]
-        )
-    if len(parameters) > 2:
-        fail_input([f"at most two --parameter (got {len(parameters)})"])
-    ranges = range_ or []
-    if ranges and len(ranges) not in (1, len(parameters)):
-        fail_input([f"give one --range, or one per --parameter (got {len(ranges)})"])
-    if monte_carlo is not None and (ranges or points is not None):
-        fail_input(["--range and --points are for sweeps and maps, not --monte-carlo"])
-    try:
-        params = [se.parameter(p) for p in parameters]
-    except se.SensitivityError as exc:
-        fail_input([f"--parameter: {exc}"])
+    params = _parameters(parameter or [], range_ or [], points, monte_carlo)
     spec = config.sensitivity
     threshold_db = threshold if threshold is not None else (spec.threshold_db if spec else 15.0)
     if not math.isfinite(threshold_db):
         fail_input([f"--threshold: expected a finite number (got {threshold_db})"])
-    workers = jobs if jobs > 0 else se.default_workers()
+    workers = jobs if jobs > 0 else default_workers()
+    study = _study(config, name, mode, absorber)
+    if monte_carlo is None:
+        ranges = [_parse_range(text) if text else None for text in range_ or []]
+        result = _sweep(study, params, ranges, points, threshold_db, workers, name)
+        report = SweepReport(result, console=format is OutputFormat.table)
+    else:
+        scatter = spec.scatter if spec else None
+        result = _monte_carlo(study, scatter, monte_carlo, seed, threshold_db, workers, name)
+        report = MonteCarloReport(result, console=format is OutputFormat.table)
+    if out is not None:
+        files = outputs(result, OutputOptions(plots=True, plot_format=plot_format.value))
+        written = write_outputs(out, files)
+        info("wrote " + ", ".join(str(p) for p in written))
+    output(report, format)
+    if monte_carlo is not None:
+        from dvatool.cli.verdicts import check_criteria
+        from dvatool.criteria import figures_of
 
-    has_ring = any(getattr(a, "ring", None) is not None for a in config.absorbers)
-    if has_ring:
+        check_criteria(config, figures_of("monte-carlo", result), name)
+
+
+def _parameters(
+    names: list[str], ranges: list[str], points: int | None, monte_carlo: int | None
+) -> list[Parameter]:
+    """The swept parameters, after the checks of the options' combination (exit 2)."""
+    from dvatool.sensitivity.study import SensitivityError, parameter
+
+    if monte_carlo is None and not names:
+        fail_input(["give --parameter (a sweep; twice: a map) or --monte-carlo N"])
+    if monte_carlo is not None and names:
+        fail_input(
+            ["--monte-carlo takes its parameters from [sensitivity.scatter], not --parameter"]
+        )
+    if len(names) > 2:
+        fail_input([f"at most two --parameter (got {len(names)})"])
+    if ranges and len(ranges) not in (1, len(names)):
+        fail_input([f"give one --range, or one per --parameter (got {len(ranges)})"])
+    if monte_carlo is not None and (ranges or points is not None):
+        fail_input(["--range and --points are for sweeps and maps, not --monte-carlo"])
+    try:
+        return [parameter(p) for p in names]
+    except SensitivityError as exc:
+        fail_input([f"--parameter: {exc}"])
+
+
+def _study(config: Config, name: str, mode: int | None, absorber: str | None) -> Study:
+    """The study of the config's realised rings (with [absorbers.ring]) or of its design."""
+    from dvatool.design.run import run_design
+    from dvatool.sensitivity.study import SensitivityError, make_study, ring_study
+
+    if any(getattr(a, "ring", None) is not None for a in config.absorbers):
         from dvatool.cli.ring import _library
 
         library = _library(config, [], name)
         try:
-            study, rings = guarded(
-                lambda: se.ring_study(config, library, mode, absorber, name), name
-            )
-        except se.SensitivityError as exc:
+            study, rings = guarded(lambda: ring_study(config, library, mode, absorber, name), name)
+        except SensitivityError as exc:
             fail_input([f"{name}: {exc}"])
         for w in rings.warnings:
             warn(f"{name}: {w}")
         info(f"{name}: studies the {study.note}")
-    else:
-        result = guarded(lambda: run_design(config, name), name)
-        for w in result.warnings:
-            warn(f"{name}: {w}")
-        try:
-            study = se.make_study(result.model, result.station, result.absorbers, mode, absorber)
-        except se.SensitivityError as exc:
-            fail_input([f"{name}: {exc}"])
-
-    if monte_carlo is None:
-        n_points = points if points is not None else (101 if len(params) == 1 else 41)
-        values = []
-        for i, p in enumerate(params):
-            text = ranges[i if len(ranges) > 1 else 0] if ranges else None
-            lo, hi = _parse_range(text) if text else DEFAULT_RANGES[p.relative]
-            grid = np.linspace(lo, hi, n_points)
-            x0 = 1.0 if p.relative else se.nominal_value(study, p)
-            if lo < x0 < hi:  # the design point itself is always a point
-                near = int(np.argmin(np.abs(grid - x0)))
-                if abs(grid[near] - x0) < 1e-9 * max(1.0, abs(x0)):
-                    grid[near] = x0
-                else:
-                    grid = np.sort(np.append(grid, x0))
-            values.append(grid)
-        bar = _ProgressBar(int(np.prod([v.size for v in values])), "sensitivity")
-        try:
-            sw = se.sweep(
-                study, params, values, threshold_db=threshold_db, workers=workers, progress=bar
-            )
-        except se.SensitivityError as exc:
-            fail_input([f"{name}: {exc}"])
-        finally:
-            bar.close()
-        info(
-            f"{sw.metrics.peak_attenuation_db.size} designs in {sw.seconds:.2f} s "
-            f"({workers} worker{'s' if workers > 1 else ''})"
-        )
-        from dvatool.sensitivity.report import SweepReport
-
-        report = SweepReport(sw, console=format is OutputFormat.table)
-        if out is not None:
-            _write(out, SweepReport(sw), sw, plot_format, "map" if len(params) == 2 else "sweep")
-        output(report, format)
-        return
-
-    distributions = se.scatter_distributions(spec.scatter if spec else None)
-    bar = _ProgressBar(monte_carlo, "Monte Carlo")
+        return study
+    result = guarded(lambda: run_design(config, name), name)
+    for w in result.warnings:
+        warn(f"{name}: {w}")
     try:
-        mc = se.monte_carlo(
+        return make_study(result.model, result.station, result.absorbers, mode, absorber)
+    except SensitivityError as exc:
+        fail_input([f"{name}: {exc}"])
+
+
+def _sweep(
+    study: Study,
+    params: list[Parameter],
+    ranges: list[tuple[float, float] | None],
+    points: int | None,
+    threshold_db: float,
+    workers: int,
+    name: str,
+) -> Sweep:
+    """The sweep (one parameter) or map (two) around the design point, with a progress bar."""
+    import numpy as np
+
+    from dvatool.sensitivity.run import sweep, sweep_grids
+    from dvatool.sensitivity.study import SensitivityError
+
+    values = sweep_grids(study, params, ranges, points)
+    bar = _ProgressBar(int(np.prod([v.size for v in values])), "sensitivity")
+    try:
+        sw = sweep(study, params, values, threshold_db=threshold_db, workers=workers, progress=bar)
+    except SensitivityError as exc:
+        fail_input([f"{name}: {exc}"])
+    finally:
+        bar.close()
+    info(
+        f"{sw.metrics.peak_attenuation_db.size} designs in {sw.seconds:.2f} s "
+        f"({workers} worker{'s' if workers > 1 else ''})"
+    )
+    return sw
+
+
+def _monte_carlo(
+    study: Study,
+    scatter: object,
+    samples: int,
+    seed: int,
+    threshold_db: float,
+    workers: int,
+    name: str,
+) -> MonteCarlo:
+    """The Monte Carlo run over the distributions of [sensitivity.scatter], with a progress
+    bar."""
+    from dvatool.sensitivity.run import monte_carlo
+    from dvatool.sensitivity.study import SensitivityError, scatter_distributions
+
+    distributions = scatter_distributions(scatter)
+    bar = _ProgressBar(samples, "Monte Carlo")
+    try:
+        mc = monte_carlo(
             study,
             distributions,
-            monte_carlo,
+            samples,
             seed=seed,
             threshold_db=threshold_db,
             workers=workers,
             progress=bar,
         )
-    except se.SensitivityError as exc:
+    except SensitivityError as exc:
         fail_input([f"{name}: sensitivity.scatter: {exc}"])
     finally:
         bar.close()
@@ -258,26 +298,4 @@ def sensitivity(
         f"{mc.samples} designs in {mc.seconds:.2f} s ({mc.samples / mc.seconds:,.0f} designs/s, "
         f"{workers} worker{'s' if workers > 1 else ''})"
     )
-    from dvatool.sensitivity.report import MonteCarloReport
-
-    if out is not None:
-        _write(out, MonteCarloReport(mc), mc, plot_format, "histogram")
-    output(MonteCarloReport(mc, console=format is OutputFormat.table), format)
-    from dvatool.cli.verdicts import check_criteria
-    from dvatool.criteria import figures_of
-
-    check_criteria(config, figures_of("monte-carlo", mc), name)
-
-
-def _write(out: Path, report, result, plot_format: PlotFormat, kind: str) -> None:
-    """sensitivity.json, one CSV per table and the plot, each written atomically."""
-    from dvatool.cli.common import write_result_files
-    from dvatool.io.plotting import save_figure
-    from dvatool.sensitivity.plots import plot_histogram, plot_map, plot_sweep
-
-    written = write_result_files(out, report, "sensitivity")
-    plot = {"sweep": plot_sweep, "map": plot_map, "histogram": plot_histogram}[kind]
-    path = out / f"{kind}.{plot_format.value}"
-    save_figure(plot(result), str(path), fmt=plot_format.value)
-    written.append(path)
-    info("wrote " + ", ".join(str(p) for p in written))
+    return mc

@@ -1,5 +1,6 @@
 """Sensitivity figures: the seed Figure 8 analogue, a two-parameter map and the Monte Carlo
-histogram. matplotlib is imported lazily (through :mod:`dvatool.io.plotting`); each returns a Figure.
+histogram. matplotlib is imported lazily (through :mod:`dvatool.io.plotting`); each returns a
+Figure.
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ from dvatool.sensitivity.report import change_percent
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from dvatool.sensitivity.study import MonteCarlo, Parameter, Sweep
+    from dvatool.sensitivity.run import MonteCarlo, Sweep
+    from dvatool.sensitivity.study import Parameter
 
 
 def _axis_label(p: Parameter) -> str:

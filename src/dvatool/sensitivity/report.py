@@ -8,19 +8,14 @@ from typing import Any
 import numpy as np
 
 from dvatool.io.render import Column, Table
-from dvatool.sensitivity.study import (
-    MonteCarlo,
-    Parameter,
-    Study,
-    Sweep,
-    nominal_value,
-    threshold_interval,
-)
+from dvatool.sensitivity.run import MonteCarlo, Sweep
+from dvatool.sensitivity.study import Parameter, Study, nominal_value
 
 METRICS = {
     "peak_attenuation_db": "band peak",
     "resonance_attenuation_db": "at resonance",
 }
+SHORT = {"peak_attenuation_db": "peak", "resonance_attenuation_db": "resonance"}  # record keys
 
 
 def _study_record(study: Study) -> dict[str, Any]:
@@ -80,14 +75,7 @@ class SweepReport:
         if not self.is_map:
             p = s.parameters[0]
             v = s.values[0]
-            nominal = 1.0 if p.relative else nominal_value(s.study, p)
-            above = {
-                name: list(threshold_interval(v, getattr(m, key), s.threshold_db, nominal))
-                for key, name in (
-                    ("peak_attenuation_db", "peak"),
-                    ("resonance_attenuation_db", "resonance"),
-                )
-            }
+            above = {name: list(interval) for name, interval in s.above_threshold.items()}
             out: dict[str, Any] = {"parameter": p.name, **_study_record(s.study)}
             axis = _axis_record(s.study, p, v)
             out.update({k: axis[k] for k in axis if k != "name"})
@@ -118,10 +106,7 @@ class SweepReport:
             "peak_frequency_hz": m.peak_frequency_hz,
             "threshold_db": s.threshold_db,
             "design": design,
-            "share_above_threshold": {
-                "peak": float(np.mean(m.peak_attenuation_db >= s.threshold_db)),
-                "resonance": float(np.mean(m.resonance_attenuation_db >= s.threshold_db)),
-            },
+            "share_above_threshold": s.share_above_threshold,
         }
 
     def _sweep_table(self) -> Table:
@@ -191,7 +176,7 @@ class SweepReport:
                 "design": pay["design"][key],
                 "min": float(np.min(getattr(m, key))),
                 "max": float(np.max(getattr(m, key))),
-                "share": float(np.mean(getattr(m, key) >= s.threshold_db)),
+                "share": pay["share_above_threshold"][SHORT[key]],
             }
             for key, label in METRICS.items()
         ]
