@@ -58,7 +58,7 @@ _LAZY = {
     "run_design": "dvatool.design.run",
     "TorsionModel": "dvatool.model.wheelset",
     "rolling_receptance": "dvatool.model.receptance",
-    "plot_receptance": "dvatool.io.plotting",
+    "plot_receptance": "dvatool.design.plots",
     "run_rings": "dvatool.ring.run",
     "material_library": "dvatool.materials.models",
     "make_study": "dvatool.sensitivity.study",

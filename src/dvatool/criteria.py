@@ -55,7 +55,11 @@ def register_figures(analysis: str, figures: Callable[[Any], dict[str, float]]) 
 
 
 def figures_of(analysis: str, result: Any) -> dict[str, float]:
-    """The named figures of an analysis' result (empty if the analysis has no figures)."""
+    """The named figures of an analysis' result (empty if the analysis has no figures).
+
+    Each feature registers its figures when its module is imported (``design`` and ``ring``
+    in their ``outputs.py``): import that module first.
+    """
     source = FIGURE_SOURCES.get(analysis)
     return dict(source(result)) if source is not None else {}
 
@@ -217,11 +221,6 @@ def overall(verdicts: list[Verdict], *, strict: bool = False) -> Literal["pass",
     return "fail" if any(v.status in bad for v in verdicts) else "pass"
 
 
-def design_figures(result: Any) -> dict[str, float]:
-    """Figures of ``dvatool design`` (a ``DesignResult``): ``attenuation_db[mode]`` [dB]."""
-    return {figure_name("attenuation_db", m.mode): float(m.attenuation_db) for m in result.modes}
-
-
 register_criterion(Criterion("min_attenuation_db", "attenuation_db", "min", "dB", "design", "mode"))
 register_criterion(
     Criterion(
@@ -237,21 +236,6 @@ register_criterion(Criterion("min_yield", "yield", "min", "", "sensitivity (Mont
 register_criterion(
     Criterion("max_ring_outer_radius", "ring_outer_radius", "max", "m", "ring", "absorber")
 )
-register_figures("design", design_figures)
-
-
-def ring_figures(result: Any) -> dict[str, float]:
-    """Figures of ``dvatool ring`` (a ``RingResult``): ``worst_case_attenuation_db[mode]`` over
-    each ring's temperature range, design temperature included [dB], and
-    ``ring_outer_radius[absorber]`` [m]."""
-    out: dict[str, float] = {}
-    for d in result.designs:
-        mode = d.absorber.mode
-        worst = min([p.attenuation_db for p in d.sweep] + [d.attenuation_db])
-        name = figure_name("worst_case_attenuation_db", mode)
-        out[name] = min(out.get(name, math.inf), float(worst))
-        out[figure_name("ring_outer_radius", d.absorber.name)] = float(d.ring.geometry.outer_radius)
-    return out
 
 
 def monte_carlo_figures(result: Any) -> dict[str, float]:
@@ -267,5 +251,4 @@ def monte_carlo_figures(result: Any) -> dict[str, float]:
     }
 
 
-register_figures("ring", ring_figures)
 register_figures("monte-carlo", monte_carlo_figures)

@@ -97,6 +97,7 @@ def test_scalar_limit_covers_every_figure_of_its_kind_and_max_sense():
 
 
 def test_design_figures_from_the_bench():
+    import dvatool.design.outputs  # noqa: F401  (registers the design's figures)
     from dvatool.design.run import run_design
 
     result = run_design(parse_config(bench(), "f"))

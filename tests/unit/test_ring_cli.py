@@ -47,7 +47,7 @@ def test_ring_out_writes_files_and_table(tmp_path):
     res = run("ring", RING, "--out", tmp_path)
     assert res.exit_code == 0, res.output
     for name in (
-        "ring.json", "rings.csv", "ring_absorbers.csv", "modes.csv", "temperature.csv",
+        "ring.json", "rings.csv", "ring_absorbers.csv", "ring_modes.csv", "temperature.csv",
         "ring_section_A1.png", "attenuation_temperature.png",
     ):  # fmt: skip
         assert (tmp_path / name).stat().st_size > 0, name

@@ -31,7 +31,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from dvatool.io.files import atomic_write_text
+from dvatool.io.files import OutputOptions, atomic_write_text, figure_bytes
+from dvatool.io.render import report_files
 
 Status = Literal["pass", "fail", "error"]
 EXIT_CODES = {"pass": 0, "fail": 1, "error": 2}
@@ -78,44 +79,24 @@ class BatchOptions:
     plots: bool = False
     plot_format: str = "png"
 
+    def output_options(self) -> OutputOptions:
+        """What every feature's ``outputs`` writes for this batch (the same files as --out)."""
+        return OutputOptions(plots=self.plots, plot_format=self.plot_format)
+
 
 def _design_applies(config: Any) -> bool:
     return True
 
 
 def _run_design(config: Any, file: str, options: BatchOptions) -> AnalysisOutput:
+    """``dvatool design``: the absorbers, their attenuation (figures ``attenuation_db[mode]``)."""
     from dvatool.criteria import figures_of
-    from dvatool.design.report import DesignReport
+    from dvatool.design.outputs import outputs
     from dvatool.design.run import run_design
-    from dvatool.io.render import tables_to_csv, to_json
 
     result = run_design(config, file)
-    report = DesignReport(result)
-    files: dict[str, bytes] = {}
-    if options.write_files:
-        files["design.json"] = to_json(report.payload()).encode()
-        for table in report.tables():
-            files[f"{table.name}.csv"] = tables_to_csv([table]).encode()
-        files["receptance.csv"] = tables_to_csv([report.receptance_table()]).encode()
-        if options.plots:
-            from dvatool.io.plotting import plot_receptance
-
-            files[f"receptance.{options.plot_format}"] = _figure_bytes(
-                plot_receptance(result), options.plot_format
-            )
+    files = outputs(result, options.output_options()) if options.write_files else {}
     return AnalysisOutput(figures_of("design", result), list(result.warnings), files)
-
-
-def _figure_bytes(figure: Any, fmt: str) -> bytes:
-    import matplotlib.pyplot as plt
-
-    buf = io.BytesIO()
-    # no dates, versions or random ids in the file: the same inputs give the same bytes
-    metadata = {"png": {"Software": None}, "svg": {"Date": None}, "pdf": {"CreationDate": None}}
-    with plt.rc_context({"svg.hashsalt": "dvatool"}):
-        figure.savefig(buf, format=fmt, dpi=150, metadata=metadata.get(fmt))
-    plt.close(figure)
-    return buf.getvalue()
 
 
 def _ring_applies(config: Any) -> bool:
@@ -126,28 +107,12 @@ def _run_ring(config: Any, file: str, options: BatchOptions) -> AnalysisOutput:
     """``dvatool ring``: ring sizing, attenuation at the design temperature and over the range
     (figures ``worst_case_attenuation_db[mode]``, ``ring_outer_radius[absorber]``)."""
     from dvatool.criteria import figures_of
-    from dvatool.io.render import tables_to_csv, to_json
     from dvatool.materials.models import material_library
-    from dvatool.ring.report import RingReport
+    from dvatool.ring.outputs import outputs
     from dvatool.ring.run import run_rings
 
     result = run_rings(config, material_library(config, []), file)
-    report = RingReport(result)
-    files: dict[str, bytes] = {}
-    if options.write_files:
-        files["ring.json"] = to_json(report.payload()).encode()
-        for table in report.tables():
-            files[f"{table.name}.csv"] = tables_to_csv([table]).encode()
-        if options.plots:
-            from dvatool.ring.plots import plot_attenuation_vs_temperature, plot_ring_section
-
-            for d in result.designs:
-                files[f"ring_section_{d.absorber.name}.{options.plot_format}"] = _figure_bytes(
-                    plot_ring_section(d), options.plot_format
-                )
-            files[f"attenuation_temperature.{options.plot_format}"] = _figure_bytes(
-                plot_attenuation_vs_temperature(result), options.plot_format
-            )
+    files = outputs(result, options.output_options()) if options.write_files else {}
     return AnalysisOutput(figures_of("ring", result), list(result.warnings), files)
 
 
@@ -165,9 +130,7 @@ def _run_monte_carlo(config: Any, file: str, options: BatchOptions) -> AnalysisO
     from dvatool.config import ConfigError, Problem
     from dvatool.criteria import figures_of
     from dvatool.design.run import run_design
-    from dvatool.io.render import tables_to_csv, to_json
     from dvatool.sensitivity import study as se
-    from dvatool.sensitivity.report import MonteCarloReport
 
     spec = config.sensitivity
     try:
@@ -189,19 +152,23 @@ def _run_monte_carlo(config: Any, file: str, options: BatchOptions) -> AnalysisO
         )
     except se.SensitivityError as exc:
         raise ConfigError(file, [Problem("sensitivity", str(exc))]) from None
-    report = MonteCarloReport(mc)
-    files: dict[str, bytes] = {}
-    if options.write_files:
-        files["sensitivity.json"] = to_json(report.payload()).encode()
-        for table in report.tables():
-            files[f"sensitivity_{table.name}.csv"] = tables_to_csv([table]).encode()
-        if options.plots:
-            from dvatool.sensitivity.plots import plot_histogram
-
-            files[f"histogram.{options.plot_format}"] = _figure_bytes(
-                plot_histogram(mc), options.plot_format
-            )
+    files = _monte_carlo_files(mc, options.output_options()) if options.write_files else {}
     return AnalysisOutput(figures_of("monte-carlo", mc), [], files)
+
+
+def _monte_carlo_files(mc: Any, options: OutputOptions) -> dict[str, bytes]:
+    """``sensitivity.json``, ``sensitivity_<table>.csv`` and, with plots, ``histogram.<fmt>``
+    of a Monte Carlo run (to be ``dvatool.sensitivity.outputs.outputs``)."""
+    from dvatool.sensitivity.report import MonteCarloReport
+
+    files = report_files(MonteCarloReport(mc), "sensitivity", lambda t: f"sensitivity_{t.name}")
+    if options.plots:
+        from dvatool.sensitivity.plots import plot_histogram
+
+        files[f"histogram.{options.plot_format}"] = figure_bytes(
+            plot_histogram(mc), options.plot_format
+        )
+    return files
 
 
 register_analysis(Analysis("design", _design_applies, _run_design))
@@ -483,6 +450,7 @@ def process_pool(jobs: int) -> Executor:
             "dvatool.batch.run",
             "dvatool.design.run",
             "dvatool.design.report",
+            "dvatool.design.outputs",
             "scipy.linalg",
             "scipy.optimize",
         ]

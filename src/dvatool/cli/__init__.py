@@ -1,4 +1,8 @@
-"""The ``dvatool`` command line: parse -> load -> compute -> render (no physics here)."""
+"""The ``dvatool`` command line: one thin module per command (no physics here).
+
+Each command: load the config -> the feature's ``run`` -> with ``--out`` the feature's
+``outputs`` (the files ``dvatool batch`` writes too) -> the report on stdout -> criteria.
+"""
 
 from __future__ import annotations
 
@@ -8,10 +12,13 @@ from dvatool import __version__
 from dvatool.cli import batch as _batch
 from dvatool.cli import corrugation as _corrugation
 from dvatool.cli import design as _design
+from dvatool.cli import materials as _materials
+from dvatool.cli import modes as _modes
 from dvatool.cli import ring as _ring
 from dvatool.cli import scale as _scale
 from dvatool.cli import sensitivity as _sensitivity
 from dvatool.cli import simulate as _simulate
+from dvatool.cli.common import use_file_backend
 
 app = typer.Typer(
     name="dvatool",
@@ -36,12 +43,13 @@ def _root(
     ),
 ) -> None:
     """Torsional vibration absorbers for railway wheelsets against rutting corrugation."""
+    use_file_backend()
 
 
 app.command()(_design.design)
-app.command()(_design.modes)
+app.command()(_modes.modes)
 app.command()(_ring.ring)
-app.command()(_ring.materials)
+app.command()(_materials.materials)
 app.command()(_simulate.simulate)
 app.command()(_sensitivity.sensitivity)
 app.command()(_scale.scale)

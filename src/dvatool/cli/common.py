@@ -1,24 +1,54 @@
-"""Shared CLI plumbing: consoles, exit codes, error reporting, output writing."""
+"""Shared CLI plumbing: consoles, exit codes, options, error reporting, writing ``--out``."""
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Callable
+from enum import StrEnum
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Annotated, Any, NoReturn
 
 import typer
 from rich.console import Console
 
 from dvatool.config import Config, ConfigError, load_config
-from dvatool.io.files import atomic_write_text
-from dvatool.io.render import OutputFormat, emit, tables_to_csv, to_json
+from dvatool.io.files import write_outputs
+from dvatool.io.render import OutputFormat, emit, report_files
 
-EXIT_OK = 0
 EXIT_CRITERIA = 1
 EXIT_INPUT = 2
 
 stderr = Console(stderr=True, highlight=False, soft_wrap=True)
+
+
+class PlotFormat(StrEnum):
+    png = "png"
+    svg = "svg"
+    pdf = "pdf"
+
+
+ConfigPath = Annotated[Path, typer.Argument(help="Input TOML file.", show_default=False)]
+FormatOption = Annotated[
+    OutputFormat, typer.Option("--format", "-f", help="Output on stdout.", case_sensitive=False)
+]
+OutOption = Annotated[
+    Path | None, typer.Option("--out", "-o", help="Folder for result files and plots.")
+]
+
+
+def use_file_backend() -> None:
+    """Draw figures with matplotlib's Agg backend: the command line only writes them to files.
+
+    The only place that chooses a backend (the library never does). ``MPLBACKEND`` is read
+    when matplotlib is first imported, here and in ``dvatool batch``'s worker processes, which
+    inherit it; a matplotlib imported already is switched now.
+    """
+    os.environ["MPLBACKEND"] = "Agg"
+    if "matplotlib" in sys.modules:
+        import matplotlib
+
+        matplotlib.use("Agg")
 
 
 def stdout_console() -> Console:
@@ -75,12 +105,14 @@ def output(result: Any, fmt: OutputFormat) -> None:
     emit(result, fmt, stdout_console(), sys.stdout.write)
 
 
-def write_result_files(out: Path, result: Any, stem: str) -> list[Path]:
-    """``stem``.json and one CSV per table of the result, each written atomically."""
-    written = [out / f"{stem}.json"]
-    atomic_write_text(written[0], to_json(result.payload()))
-    for table in result.tables():
-        path = out / f"{table.name or stem}.csv"
-        atomic_write_text(path, tables_to_csv([table]))
-        written.append(path)
+def write_files(out: Path, files: dict[str, bytes]) -> list[Path]:
+    """``--out DIR``: write a feature's ``outputs`` (each file atomically) and say so."""
+    written = write_outputs(out, files)
+    info("wrote " + ", ".join(str(p) for p in written))
     return written
+
+
+def write_result_files(out: Path, result: Any, stem: str) -> list[Path]:
+    """``stem``.json and one CSV per table of the result, each written atomically (for
+    ``dvatool sensitivity``, until it writes its feature's ``outputs`` with :func:`write_files`)."""
+    return write_outputs(out, report_files(result, stem))

@@ -2,13 +2,22 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Annotated
 
 import typer
 
-from dvatool.cli.common import fail_input, guarded, info, load_or_exit, output, warn
-from dvatool.cli.design import ConfigPath, FormatOption, OutOption, PlotFormat
+from dvatool.cli.common import (
+    ConfigPath,
+    FormatOption,
+    OutOption,
+    PlotFormat,
+    fail_input,
+    guarded,
+    load_or_exit,
+    output,
+    warn,
+    write_files,
+)
 from dvatool.io.render import OutputFormat
 
 DEFAULT_FREQUENCY = "10:300:2901"
@@ -77,8 +86,10 @@ def corrugation(
     f = np.linspace(*grids["--frequency"])
     ratios = np.linspace(*grids["--inertia-ratio"])
 
+    from dvatool.corrugation.outputs import outputs
     from dvatool.corrugation.report import CorrugationReport
     from dvatool.corrugation.run import run_corrugation
+    from dvatool.io.files import OutputOptions
 
     config = load_or_exit(file)
     result = guarded(
@@ -87,37 +98,6 @@ def corrugation(
     )
     for w in result.warnings:
         warn(f"{file}: {w}")
-    report = CorrugationReport(result)
     if out is not None:
-        _write_outputs(out, report, plot_format.value)
-    output(report, format)
-
-
-def _write_outputs(out: Path, report, fmt: str) -> None:
-    from dvatool.cli.common import write_result_files
-    from dvatool.corrugation.plots import (
-        plot_contact_force,
-        plot_grinding,
-        plot_growth,
-        plot_track_receptance,
-    )
-    from dvatool.io.files import atomic_write_text
-    from dvatool.io.plotting import save_figure
-    from dvatool.io.render import tables_to_csv
-
-    # build every figure before writing anything, so a failure leaves no half-written folder
-    figures = {
-        "fig01_track_receptance": plot_track_receptance(report.result),
-        "fig02_contact_force": plot_contact_force(report.result),
-        "fig10_growth": plot_growth(report.result),
-        "fig11_grinding": plot_grinding(report.result),
-    }
-    spectrum_csv = tables_to_csv([report.spectrum_table()])
-    written = write_result_files(out, report, "corrugation")
-    atomic_write_text(out / "growth_spectrum.csv", spectrum_csv)
-    written.append(out / "growth_spectrum.csv")
-    for stem, fig in figures.items():
-        path = out / f"{stem}.{fmt}"
-        save_figure(fig, str(path), fmt=fmt)
-        written.append(path)
-    info("wrote " + ", ".join(str(p) for p in written))
+        write_files(out, outputs(result, OutputOptions(plot_format=plot_format.value)))
+    output(CorrugationReport(result), format)

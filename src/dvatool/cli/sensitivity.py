@@ -272,12 +272,12 @@ def sensitivity(
 def _write(out: Path, report, result, plot_format: PlotFormat, kind: str) -> None:
     """sensitivity.json, one CSV per table and the plot, each written atomically."""
     from dvatool.cli.common import write_result_files
-    from dvatool.io.plotting import save_figure
+    from dvatool.io.files import atomic_write_bytes, figure_bytes
     from dvatool.sensitivity.plots import plot_histogram, plot_map, plot_sweep
 
     written = write_result_files(out, report, "sensitivity")
     plot = {"sweep": plot_sweep, "map": plot_map, "histogram": plot_histogram}[kind]
     path = out / f"{kind}.{plot_format.value}"
-    save_figure(plot(result), str(path), fmt=plot_format.value)
+    atomic_write_bytes(path, figure_bytes(plot(result), plot_format.value))
     written.append(path)
     info("wrote " + ", ".join(str(p) for p in written))

@@ -10,9 +10,8 @@ from typing import Annotated
 
 import typer
 
-from dvatool.cli.common import guarded, info, load_or_exit, output, stderr, warn
-from dvatool.io.files import atomic_write_bytes, atomic_write_text
-from dvatool.io.render import OutputFormat, tables_to_csv, to_json
+from dvatool.cli.common import guarded, info, load_or_exit, output, stderr, warn, write_files
+from dvatool.io.render import OutputFormat
 
 
 class AbsorberCases(StrEnum):
@@ -94,46 +93,9 @@ def simulate(
         if c.history.out_of_table:
             warn(f"{c.label}: creepage left the creep table's range; results near its edge")
     if out is not None:
-        written = write_outputs(out, report, history)
-        info("wrote " + ", ".join(str(p) for p in written))
+        from dvatool.io.files import OutputOptions
+        from dvatool.simulate.outputs import outputs
+
+        write_files(out, outputs(report, OutputOptions(), history=history.value))
     info(f"simulated {sum(c.history.steps for c in cases)} steps in {report.wall_time:.2f} s")
     output(report, format)
-
-
-def write_outputs(out: Path, report, history: HistoryFormat) -> list[Path]:
-    from dvatool.io.plotting import save_figure
-    from dvatool.simulate.plots import (
-        plot_creepage_spectrogram,
-        plot_phase_plane,
-        plot_velocity_spectrum,
-    )
-    from dvatool.simulate.run import first_torsion_frequency, history_csv, history_npz
-
-    written = [out / "simulate.json"]
-    atomic_write_text(written[0], to_json(report.payload()))
-    for table in report.tables():
-        path = out / f"simulate_{table.name}.csv"
-        atomic_write_text(path, tables_to_csv([table]))
-        written.append(path)
-    for c in report.cases:
-        stem = "history_with" if c.label == "with absorber" else "history_without"
-        if history is HistoryFormat.npz:
-            path = out / f"{stem}.npz"
-            atomic_write_bytes(path, history_npz(c))
-        elif history is HistoryFormat.csv:
-            path = out / f"{stem}.csv"
-            atomic_write_text(path, history_csv(c))
-        else:
-            continue
-        written.append(path)
-    setup = report.setup
-    f1 = first_torsion_frequency(setup.model)
-    figures = {
-        "creepage_spectrogram.png": plot_creepage_spectrogram(report.cases[0], setup),
-        "phase_plane.png": plot_phase_plane(report.cases, setup, f1),
-        "velocity_spectrum.png": plot_velocity_spectrum(report.cases, setup),
-    }
-    for name, fig in figures.items():
-        save_figure(fig, str(out / name), fmt="png")
-        written.append(out / name)
-    return written

@@ -119,3 +119,18 @@ def emit(result: Any, fmt: OutputFormat, console: Any, write: Callable[[str], No
         write(tables_to_csv(result.tables()))
     else:
         print_tables(result.tables(), console)
+
+
+def report_files(
+    result: Any, stem: str, csv_stem: Callable[[Table], str] | None = None
+) -> dict[str, bytes]:
+    """A result's ``<stem>.json`` (its payload) and one CSV per table, as file bytes in order.
+
+    A table's CSV is ``<table.name>.csv`` (``<stem>.csv`` for an unnamed table) unless
+    ``csv_stem`` names it otherwise.
+    """
+    files = {f"{stem}.json": to_json(result.payload()).encode()}
+    for table in result.tables():
+        name = csv_stem(table) if csv_stem is not None else (table.name or stem)
+        files[f"{name}.csv"] = tables_to_csv([table]).encode()
+    return files

@@ -1,8 +1,11 @@
-"""Figure of the optimised absorbers against their equal-peak start (matplotlib, lazily).
+"""Figures of ``dvatool design`` (matplotlib, imported only when a figure is drawn).
 
-One panel per targeted mode: |R_xx| at the response station over the mode's band (physics.md
-§2), in dB re 1 m/N, without absorbers, with the equal-peak designs and with the optimised ones;
-for a robust design also the optimised design on the worst host of the frequency scatter.
+:func:`plot_receptance` is the seed's Figure 7 analogue; :func:`plot_optimisation` shows the
+optimised absorbers against their equal-peak start: one panel per targeted mode, |R_xx| at the
+response station over the mode's band (physics.md §2), in dB re 1 m/N, without absorbers, with
+the equal-peak designs and with the optimised ones; for a robust design also the optimised
+design on the worst host of the frequency scatter. Each function returns a Figure drawn from
+the result; data stay SI, only the axes show dB.
 """
 
 from __future__ import annotations
@@ -20,6 +23,63 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from dvatool.design.run import DesignResult
+
+
+def plot_receptance(result: DesignResult, points: int = 3000) -> Figure:
+    """Seed Figure 7 analogue: |R_xx| at the response station in dB re 1 m/N, log frequency.
+
+    Top: the whole range of the targeted modes; below, one zoom per targeted mode (Fig. 7a, 7b).
+    """
+    plt = _pyplot()
+    f = result.frequency_grid_hz(points)
+    r0 = db(result.receptance(f, with_absorbers=False))
+    r1 = db(result.receptance(f, with_absorbers=True))
+    n_zoom = len(result.modes)
+    with_label = "with absorbers" if len(result.absorbers) > 1 else "with absorber"
+    fig = plt.figure(figsize=(9.0, 4.2 + (3.2 if n_zoom else 0.0)), layout="constrained")
+    grid = fig.add_gridspec(
+        2 if n_zoom else 1, max(n_zoom, 1), height_ratios=[1.2, 1] if n_zoom else [1]
+    )
+    ax = fig.add_subplot(grid[0, :])
+    axes = [ax]
+    for i, mode in enumerate(result.modes):
+        zoom = fig.add_subplot(grid[1, i])
+        lo, hi = mode.band_hz
+        sel = (f >= lo) & (f <= hi)
+        zoom.semilogx(f[sel], r0[sel], ":", color="0.25", label="without absorber")
+        zoom.semilogx(f[sel], r1[sel], "-", color="tab:red", label=with_label)
+        zoom.axvline(mode.frequency_hz, color="tab:blue", lw=0.8, ls="--", alpha=0.6)
+        zoom.set_title(f"mode {mode.mode}: {mode.attenuation_db:.1f} dB attenuation", fontsize=10)
+        axes.append(zoom)
+    ax.semilogx(f, r0, ":", color="0.25", lw=1.4, label="without absorber")
+    ax.semilogx(f, r1, "-", color="tab:red", lw=1.4, label=with_label)
+    for mode in result.modes:
+        ax.axvline(mode.frequency_hz, color="tab:blue", lw=0.8, ls="--", alpha=0.6)
+        ax.annotate(
+            f"mode {mode.mode}\n{mode.frequency_hz:.1f} Hz",
+            (mode.frequency_hz, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(4, -4),
+            textcoords="offset points",
+            va="top",
+            fontsize=8,
+            color="tab:blue",
+        )
+    for a in axes:
+        _plain_log_ticks(a)
+        a.set_xlabel("frequency [Hz]")
+        a.set_ylabel("|R_xx| [dB re 1 m/N]")
+        a.grid(True, which="both", alpha=0.3)
+    if n_zoom:
+        axes[-1].legend(loc="lower left", fontsize=8)
+    ax.legend(loc="lower left")
+    title = result.name or "wheelset"
+    ax.set_title(
+        f"{title}: rolling-direction receptance at {result.station} "
+        f"(r = {result.model.rolling_radius:g} m)",
+        fontsize=10,
+    )
+    return fig
 
 
 def equal_peak_versions(result: DesignResult) -> list[Absorber]:

@@ -1,0 +1,55 @@
+"""The files of ``dvatool design`` and ``dvatool modes``, and the design's criteria figures.
+
+``--out DIR`` of either command and ``dvatool batch`` write these dictionaries, so a file has
+the same name and the same bytes whichever path wrote it. Importing this module registers the
+figures ``dvatool design`` contributes to ``[criteria]`` (:func:`design_figures`).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from dvatool.criteria import figure_name, register_figures
+from dvatool.design.report import DesignReport, ModesReport
+from dvatool.io.files import OutputOptions, figure_bytes
+from dvatool.io.render import report_files, tables_to_csv
+
+if TYPE_CHECKING:
+    from dvatool.design.run import DesignResult
+    from dvatool.model.wheelset import TorsionModel
+
+
+def outputs(result: DesignResult, options: OutputOptions) -> dict[str, bytes]:
+    """``design.json``, one CSV per table (``absorbers.csv``, ``modes.csv``, ...),
+    ``receptance.csv`` (frequency [Hz], magnitude [m/N] and phase without/with absorbers) and,
+    with plots, ``receptance.<fmt>`` (seed Figure 7 analogue) and, when an absorber was
+    optimised, ``optimisation.<fmt>``."""
+    report = DesignReport(result)
+    files = report_files(report, "design")
+    files["receptance.csv"] = tables_to_csv([report.receptance_table()]).encode()
+    if options.plots:
+        from dvatool.design.plots import plot_optimisation, plot_receptance
+
+        fmt = options.plot_format
+        files[f"receptance.{fmt}"] = figure_bytes(plot_receptance(result), fmt)
+        if any("converged" in a.extra for a in result.absorbers):
+            files[f"optimisation.{fmt}"] = figure_bytes(plot_optimisation(result), fmt)
+    return files
+
+
+def modes_outputs(
+    model: TorsionModel, options: OutputOptions, *, count: int = 0
+) -> dict[str, bytes]:
+    """``modes.json``, ``modes.csv`` and ``shapes.csv`` of the first ``count`` modes (0: all).
+
+    ``options`` is accepted for the common signature; ``dvatool modes`` draws no figure.
+    """
+    return report_files(ModesReport(model, count=max(count, 0)), "modes")
+
+
+def design_figures(result: DesignResult) -> dict[str, float]:
+    """Figures of ``dvatool design`` (a ``DesignResult``): ``attenuation_db[mode]`` [dB]."""
+    return {figure_name("attenuation_db", m.mode): float(m.attenuation_db) for m in result.modes}
+
+
+register_figures("design", design_figures)

@@ -1,0 +1,61 @@
+"""The files of ``dvatool ring``, and the ring's criteria figures.
+
+``--out DIR`` and ``dvatool batch`` write the dictionary of :func:`outputs`, so a file has the
+same name and the same bytes whichever path wrote it. Importing this module registers the
+figures ``dvatool ring`` contributes to ``[criteria]`` (:func:`ring_figures`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+from dvatool.criteria import figure_name, register_figures
+from dvatool.io.files import OutputOptions, figure_bytes
+from dvatool.io.render import Table, report_files
+from dvatool.ring.report import RingReport
+
+if TYPE_CHECKING:
+    from dvatool.ring.run import RingResult
+
+# ``dvatool design`` writes its own modes.csv, and batch puts both commands' files in one
+# folder: the ring's per-mode table gets a file name of its own (the table is unchanged)
+_CSV_STEMS = {"modes": "ring_modes"}
+
+
+def _csv_stem(table: Table) -> str:
+    return _CSV_STEMS.get(table.name, table.name or "ring")
+
+
+def outputs(result: RingResult, options: OutputOptions) -> dict[str, bytes]:
+    """``ring.json``, one CSV per table (``rings.csv``, ``ring_absorbers.csv``,
+    ``ring_modes.csv``, ``temperature.csv``, ...) and, with plots, the cross-section
+    ``ring_section_<absorber>.<fmt>`` of each ring and ``attenuation_temperature.<fmt>``."""
+    files = report_files(RingReport(result), "ring", _csv_stem)
+    if options.plots:
+        from dvatool.ring.plots import plot_attenuation_vs_temperature, plot_ring_section
+
+        fmt = options.plot_format
+        for d in result.designs:
+            files[f"ring_section_{d.absorber.name}.{fmt}"] = figure_bytes(plot_ring_section(d), fmt)
+        files[f"attenuation_temperature.{fmt}"] = figure_bytes(
+            plot_attenuation_vs_temperature(result), fmt
+        )
+    return files
+
+
+def ring_figures(result: RingResult) -> dict[str, float]:
+    """Figures of ``dvatool ring`` (a ``RingResult``): ``worst_case_attenuation_db[mode]`` over
+    each ring's temperature range, design temperature included [dB], and
+    ``ring_outer_radius[absorber]`` [m]."""
+    out: dict[str, float] = {}
+    for d in result.designs:
+        mode = d.absorber.mode
+        worst = min([p.attenuation_db for p in d.sweep] + [d.attenuation_db])
+        name = figure_name("worst_case_attenuation_db", mode)
+        out[name] = min(out.get(name, math.inf), float(worst))
+        out[figure_name("ring_outer_radius", d.absorber.name)] = float(d.ring.geometry.outer_radius)
+    return out
+
+
+register_figures("ring", ring_figures)
