@@ -69,7 +69,7 @@ _LAZY = {
     "rig_setup": "dvatool.simulate.run",
     "run_cases": "dvatool.simulate.run",
     "optimise_absorbers": "dvatool.design.optimise",
-    "make_jobs": "dvatool.batch.run",
+    "make_jobs": "dvatool.batch.jobs",
     "run_batch": "dvatool.batch.run",
 }
 

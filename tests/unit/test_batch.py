@@ -11,14 +11,8 @@ import pytest
 from typer.testing import CliRunner
 
 from dvatool.batch import run as batch
-from dvatool.batch.run import (
-    Analysis,
-    AnalysisOutput,
-    config_ids,
-    expand_paths,
-    make_jobs,
-    run_batch,
-)
+from dvatool.batch.jobs import config_ids, expand_paths, make_jobs
+from dvatool.batch.run import Analysis, AnalysisOutput, run_batch
 from dvatool.cli import app
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"

@@ -63,7 +63,10 @@ def batch(
         bool, typer.Option("--strict", help="A criterion that was not evaluated fails.")
     ] = False,
     plots: Annotated[
-        bool, typer.Option("--plots", help="Also write each config's receptance.png.")
+        bool,
+        typer.Option(
+            "--plots", help="Also write each config's figures (as its commands' --out would)."
+        ),
     ] = False,
     format: Annotated[
         OutputFormat,
@@ -76,13 +79,9 @@ def batch(
     input, numerical problem, timeout), else 1 if any criterion failed, else 0; 130 when
     interrupted (Ctrl-C), after writing the summaries of what ran.
     """
-    from dvatool.batch.run import (
-        EXIT_INTERRUPTED,
-        BatchOptions,
-        make_jobs,
-        run_batch,
-        write_summaries,
-    )
+    from dvatool.batch.jobs import BatchOptions, make_jobs
+    from dvatool.batch.run import run_batch
+    from dvatool.batch.summary import EXIT_INTERRUPTED, write_summaries
 
     if out is not None and out.exists() and not out.is_dir():
         fail_input([f"--out {out}: exists and is not a folder"])
@@ -227,7 +226,7 @@ class _progress:
 
 
 def _emit(result: Any, fmt: OutputFormat) -> None:
-    from dvatool.batch.run import summary_csv, summary_json, summary_table
+    from dvatool.batch.summary import summary_csv, summary_json, summary_table
     from dvatool.io.render import print_tables
 
     if fmt is OutputFormat.json:
