@@ -1,0 +1,79 @@
+"""One output path per feature: ``--out`` of a command and ``dvatool batch`` write the same files
+(names and bytes), from the feature's ``outputs(result, options)``."""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from dvatool.batch.run import PRELOAD
+from dvatool.cli import app
+
+ROOT = Path(__file__).resolve().parents[2]
+CONFIGS = ROOT / "configs"
+
+
+def files(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in folder.iterdir() if p.is_file()}
+
+
+@pytest.mark.parametrize(
+    ("config", "commands"),
+    [
+        ("ltn_inrets_bench_optimised", ["design"]),  # writes optimisation.png too
+        ("ltn_inrets_bench_ring", ["design", "ring"]),  # both write a per-mode table
+    ],
+)
+def test_batch_writes_what_the_commands_write(tmp_path, config, commands):
+    path = str(CONFIGS / f"{config}.toml")
+    expected: dict[str, bytes] = {}
+    for command in commands:
+        out = tmp_path / command
+        res = CliRunner().invoke(app, [command, path, "--out", str(out), "-f", "json"])
+        assert res.exit_code == 0, res.output
+        written = files(out)
+        assert not set(written) & set(expected), "two commands write the same file name"
+        expected |= written
+    res = CliRunner().invoke(app, ["batch", path, "--plots", "--out", str(tmp_path / "b")])
+    assert res.exit_code == 0, res.output
+    batch = files(tmp_path / "b" / config)
+    assert sorted(batch) == sorted(expected)
+    for name, data in expected.items():
+        assert batch[name] == data, name
+    assert ("optimisation.png" in batch) == (config == "ltn_inrets_bench_optimised")
+    assert "ring_modes.csv" in batch or "ring" not in commands
+
+
+def test_batch_without_plots_writes_no_figure(tmp_path):
+    path = str(CONFIGS / "ltn_inrets_bench_optimised.toml")
+    res = CliRunner().invoke(app, ["batch", path, "--out", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    names = sorted(files(tmp_path / "ltn_inrets_bench_optimised"))
+    assert names == [
+        "absorbers.csv",
+        "design.json",
+        "modes.csv",
+        "optimisation.csv",
+        "receptance.csv",
+    ]
+
+
+def test_the_forkserver_preloads_modules_that_exist():
+    missing = [name for name in PRELOAD if importlib.util.find_spec(name) is None]
+    assert not missing
+
+
+def test_no_library_module_chooses_a_matplotlib_backend():
+    """Only the command line picks a backend (Agg); a notebook keeps its own."""
+    src = ROOT / "src" / "dvatool"
+    chooses = re.compile(r"matplotlib\.use\(|switch_backend\(")
+    choosing = [
+        str(p.relative_to(src))
+        for p in src.rglob("*.py")
+        if p.parent.name != "cli" and chooses.search(p.read_text())
+    ]
+    assert choosing == []
