@@ -9,8 +9,20 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from dvatool.cli.common import fail_input, guarded, info, load_or_exit, output, stderr, warn
-from dvatool.cli.design import ConfigPath, FormatOption, OutOption, PlotFormat
+from dvatool.cli.common import (
+    ConfigPath,
+    FormatOption,
+    OutOption,
+    PlotFormat,
+    fail_input,
+    guarded,
+    info,
+    load_or_exit,
+    output,
+    stderr,
+    warn,
+    write_files,
+)
 from dvatool.io.render import OutputFormat
 
 if TYPE_CHECKING:
@@ -150,7 +162,7 @@ def sensitivity(
     Both metrics: the band-peak attenuation (physics.md §2) and the attenuation at the
     resonance frequency of the wheelset without absorber (seed Figure 8).
     """
-    from dvatool.io.files import OutputOptions, write_outputs
+    from dvatool.io.files import OutputOptions
     from dvatool.sensitivity.outputs import outputs
     from dvatool.sensitivity.report import MonteCarloReport, SweepReport
     from dvatool.sensitivity.run import default_workers
@@ -173,9 +185,7 @@ def sensitivity(
         result = _monte_carlo(study, scatter, monte_carlo, seed, threshold_db, workers, name)
         report = MonteCarloReport(result, console=format is OutputFormat.table)
     if out is not None:
-        files = outputs(result, OutputOptions(plots=True, plot_format=plot_format.value))
-        written = write_outputs(out, files)
-        info("wrote " + ", ".join(str(p) for p in written))
+        write_files(out, outputs(result, OutputOptions(plot_format=plot_format.value)))
     output(report, format)
     if monte_carlo is not None:
         from dvatool.cli.verdicts import check_criteria

@@ -413,28 +413,3 @@ def scatter_distributions(scatter: Any) -> list[Distribution]:
         if entry is not None:
             out.append(distribution(PARAMETERS[key], normal=entry.normal, uniform=entry.uniform))
     return out
-
-
-# the runs moved to dvatool.sensitivity.run; ``study.monte_carlo`` etc. keep working for callers
-# not yet updated (dvatool.batch.run)
-_IN_RUN = frozenset(
-    {
-        "CHUNK",
-        "Metrics",
-        "MonteCarlo",
-        "Sweep",
-        "default_workers",
-        "evaluate",
-        "monte_carlo",
-        "sweep",
-        "threshold_interval",
-    }
-)
-
-
-def __getattr__(name: str) -> Any:
-    if name in _IN_RUN:
-        from dvatool.sensitivity import run
-
-        return getattr(run, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
