@@ -62,7 +62,6 @@ from dvatool.model.wheelset import TWO_PI, TorsionModel
 Method = Literal["h-infinity", "h2", "loss-factor"]
 DampingModel = Literal["hysteretic", "voigt"]
 
-OPTIMISED_METHODS = ("h-infinity", "h2", "loss-factor")
 SCATTER_SAMPLES = 5  # host frequency scalings used inside a robust optimisation
 REPORT_SCATTER_SAMPLES = 9  # and for the reported worst case
 TUNING_RANGE = 4.0  # k_a may move by this factor either way from equal peak (tuning x2)

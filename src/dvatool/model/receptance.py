@@ -115,20 +115,6 @@ def absorber_compliance(
     return 1.0 / kappa - 1.0 / (w**2 * ja)
 
 
-def absorber_dynamic_stiffness(
-    omega: np.ndarray,
-    inertia: np.ndarray,
-    stiffness: np.ndarray,
-    damping: np.ndarray,
-    loss_factor: np.ndarray | float = 0.0,
-) -> np.ndarray:
-    """Absorber dynamic stiffness ``Z(omega)`` added at its station (physics.md §2). [N m/rad]
-
-    Shapes as in :func:`absorber_compliance`.
-    """
-    return 1.0 / absorber_compliance(omega, inertia, stiffness, damping, loss_factor)
-
-
 def woodbury_coupling(
     h_rc: np.ndarray,
     h_rd: np.ndarray,

@@ -218,7 +218,7 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
             [Problem("absorbers", "no absorber has an [absorbers.ring] section: nothing to size")],
         )
     temps = {s.temperature for _, s in specs}
-    temperature = specs[0][1].temperature if specs else 20.0
+    temperature = specs[0][1].temperature
     if len(temps) > 1:
         warnings.append(
             f"rings have different design temperatures {sorted(temps)} degC; the wheelset is "
