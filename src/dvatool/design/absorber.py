@@ -11,7 +11,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from dvatool.model.peaks import band_edges, find_peak
+from dvatool.model.peaks import band_edges, find_peak, smallest_damping_ratio
 from dvatool.model.receptance import Spring, rolling_receptance
 from dvatool.model.wheelset import TWO_PI, TorsionModel
 
@@ -155,16 +155,6 @@ class ModeAttenuation:
         return float(20.0 * np.log10(self.peak_without / self.peak_with))
 
 
-def smallest_damping(model: TorsionModel, absorbers: Sequence[Absorber]) -> float:
-    """Smallest damping ratio among the torsional modes and absorbers (sets the peak grid)."""
-    values = [
-        float(z) for z, n in zip(model.damping_ratios, model.mode_numbers, strict=True) if n > 0
-    ]
-    values += [a.equivalent_damping_ratio for a in absorbers]
-    positive = [v for v in values if v > 0]
-    return min(positive) if positive else 1e-6
-
-
 def mode_attenuation(
     model: TorsionModel,
     absorbers: Sequence[Absorber],
@@ -179,7 +169,7 @@ def mode_attenuation(
     its stiffness and damping at its tuning (they set the peak finder's grid).
     """
     lo, hi = band_edges(model, mode_number)
-    zmin = smallest_damping(model, absorbers)
+    zmin = smallest_damping_ratio(model, [a.equivalent_damping_ratio for a in absorbers])
     w0, p0 = find_peak(
         lambda w: np.abs(rolling_receptance_with(model, w, station, ())), lo, hi, min_damping=zmin
     )

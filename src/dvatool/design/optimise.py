@@ -55,7 +55,7 @@ from typing import Literal
 import numpy as np
 
 from dvatool.design.absorber import Absorber, absorber_arrays, mode_attenuation
-from dvatool.model.peaks import band_edges
+from dvatool.model.peaks import band_edges, smallest_damping_ratio
 from dvatool.model.receptance import Spring, absorber_compliance, host_receptance, woodbury_coupling
 from dvatool.model.wheelset import TWO_PI, TorsionModel
 
@@ -626,13 +626,10 @@ def _minimise(
 
 
 def _min_damping(model: TorsionModel, absorbers: Sequence[Absorber]) -> float:
-    values = [
-        float(z) for z, n in zip(model.damping_ratios, model.mode_numbers, strict=True) if n > 0
-    ]
-    # the optimiser may halve an absorber's damping: keep the grid fine enough for that
-    values += [0.5 * a.equivalent_damping_ratio for a in absorbers]
-    positive = [v for v in values if v > 0]
-    return min(positive) if positive else 1e-3
+    """The damping ratio that spaces the optimiser's peak grid: the optimiser may halve an
+    absorber's damping, so the grid is kept fine enough for that."""
+    halved = [0.5 * a.equivalent_damping_ratio for a in absorbers]
+    return smallest_damping_ratio(model, halved, default=1e-3)
 
 
 def _with_spring(absorber: Absorber, spring: MaterialSpring, scale: float) -> Absorber:

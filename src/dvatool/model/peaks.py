@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 
 import numpy as np
 
@@ -23,6 +23,32 @@ def band_edges(model: TorsionModel, mode_number: int) -> tuple[float, float]:
     lo = np.sqrt(wk * below[-1]) if below.size else 0.5 * wk
     hi = np.sqrt(wk * above[0]) if above.size else 2.0 * wk
     return float(lo), float(hi)
+
+
+def smallest_damping_ratio(
+    model: TorsionModel, absorber_ratios: Iterable[float] = (), *, default: float = 1e-6
+) -> float:
+    """Smallest positive damping ratio among the torsional modes and the absorbers. [-]
+
+    It spaces the log grid of a band-peak search (:func:`grid_points`): the narrowest peak
+    present has a half-power bandwidth of about 2 zeta. The rigid-body mode has no peak and
+    does not count.
+
+    Parameters
+    ----------
+    model : the wheelset (its modal damping ratios).
+    absorber_ratios : each absorber's damping as an equivalent ratio at its tuning (e.g.
+        ``zeta + eta / 2``); a caller that will lower an absorber's damping passes the lowest
+        value it will try. [-]
+    default : returned when nothing is damped (no finite peak exists then; the value only
+        bounds the grid). [-]
+    """
+    values = [
+        float(z) for z, n in zip(model.damping_ratios, model.mode_numbers, strict=True) if n > 0
+    ]
+    values += [float(v) for v in absorber_ratios]
+    positive = [v for v in values if v > 0]
+    return min(positive) if positive else default
 
 
 def grid_points(lo: float, hi: float, min_damping: float) -> int:

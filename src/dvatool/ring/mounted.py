@@ -30,7 +30,7 @@ import numpy as np
 from dvatool.design.absorber import Absorber, rolling_receptance_with
 from dvatool.design.optimise import MaterialSpring
 from dvatool.materials.models import Material
-from dvatool.model.peaks import band_edges, find_peak
+from dvatool.model.peaks import band_edges, find_peak, smallest_damping_ratio
 from dvatool.model.receptance import Spring
 from dvatool.model.wheelset import TWO_PI, TorsionModel
 
@@ -426,8 +426,9 @@ class Mounted:
             return self.absorber.tuned_frequency_hz
         return tuned_frequency_hz(self.geometry_factor, self.inertia, self.material, temperature)
 
-    def damping_ratio_floor(self, temperature: float) -> float:
-        """Its damping as an equivalent ratio (sets the peak finder's grid). [-]"""
+    def equivalent_damping_ratio(self, temperature: float) -> float:
+        """Its damping as an equivalent ratio at its tuning, eta / 2 of the elastomer for a
+        ring (sets the peak finder's grid). [-]"""
         if self.material is not None:
             f = self.tuned_frequency_hz(temperature)
             return 0.5 * float(self.material.loss_factor(f, temperature))
@@ -465,9 +466,7 @@ def band_peak(
 ) -> tuple[float, float]:
     """Largest |R| in the mode's band (physics.md §2) with ``mounted``. [rad/s], [m/N]"""
     lo, hi = band_edges(model, mode)
-    zetas = [float(z) for z, n in zip(model.damping_ratios, model.mode_numbers, strict=True) if n]
-    zetas += [m.damping_ratio_floor(temperature) for m in mounted]
-    zmin = min([z for z in zetas if z > 0] or [1e-6])
+    zmin = smallest_damping_ratio(model, [m.equivalent_damping_ratio(temperature) for m in mounted])
     return find_peak(
         lambda x: np.abs(receptance_with_rings(model, x, station, mounted, temperature)),
         lo,
