@@ -14,14 +14,10 @@ import numpy as np
 import pytest
 
 from dvatool.config import MaterialSpec, load_config
-from dvatool.design.optimise import (
-    hysteretic_spring,
-    loss_factor_design,
-    material_design,
-    voigt_spring,
-)
+from dvatool.design.optimise import loss_factor_design, material_design
 from dvatool.design.run import build_model, design_absorbers
 from dvatool.materials.models import Material, material_library
+from dvatool.materials.spring import hysteretic_spring, voigt_spring
 from dvatool.model.wheelset import TWO_PI
 from dvatool.ring.mounted import material_spring
 from dvatool.ring.run import run_rings

@@ -14,48 +14,14 @@ vectorised over designs (leading axis); angular frequency in rad/s.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from dvatool.model.wheelset import TorsionModel
 
-
-@dataclass(frozen=True)
-class RingSpring:
-    """A viscoelastic ring's spring ``k*(omega, T) = g G*(f, T)`` on one absorber.
-
-    The batch's ``stiffness`` and ``damping`` of that absorber are read as the ring's
-    values at its nominal tuning (``k_a = g G'(f_a, T_0)``, ``c_a = g G''(f_a, T_0) / omega_a``)
-    and scale the storage and loss parts of the spring at every frequency and temperature:
-    ``k*(omega, T) = k_a G'(f, T) / G'_0 + j c_a omega_a G''(f, T) / G''_0``, which is
-    ``g G*(f, T)`` for the nominal k_a, c_a (a factor on k_a scales g, a factor on c_a the
-    elastomer's loss modulus). ``material`` has ``complex_modulus(f_hz, T)`` (a
-    :class:`dvatool.materials.models.Material`).
-    """
-
-    material: Any
-    omega_a: float  # [rad/s] nominal tuning omega_a = 2 pi f_a
-    storage0: float  # G'(f_a, T_0) [Pa]
-    loss0: float  # G''(f_a, T_0) [Pa]
-
-    def parts(
-        self, omega: np.ndarray, temperature: np.ndarray | float
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """(G' / G'_0, G'' / G''_0) at ``omega`` [rad/s] and ``temperature`` [degC]."""
-        g = self.material.complex_modulus(omega / (2.0 * np.pi), temperature)
-        return g.real / self.storage0, g.imag / self.loss0
-
-    def spring(
-        self,
-        omega: np.ndarray,
-        temperature: np.ndarray | float,
-        stiffness: np.ndarray | float,
-        damping: np.ndarray | float,
-    ) -> np.ndarray:
-        """k*(omega, T) for the batch's k_a, c_a. [N m/rad]"""
-        sp, lp = self.parts(omega, temperature)
-        return _complex(stiffness * sp, (damping * self.omega_a) * lp)
+if TYPE_CHECKING:
+    from dvatool.ring.mounted import RingSpring
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ constraints, or the closest feasible ring (the same tuning and the largest inert
 With a real elastomer the damping is not free: the complex stiffness is ``g G*(f, T)`` with the
 ring's geometry factor ``g = 4 pi L / (1/r_i^2 - 1/r_o^2)`` [m^3], so choosing k_a fixes the
 damping (c_a = eta k_a / omega_a, Kelvin-Voigt equivalent at the tuning). That spring is a
-:class:`dvatool.design.optimise.MaterialSpring` of scale g (:func:`material_spring`); the material-
+:class:`dvatool.materials.spring.MaterialSpring` of scale g (:func:`material_spring`); the material-
 constrained optimum over g for the given inertia is :func:`dvatool.design.optimise.material_design`,
 the same routine as the constant-loss-factor method's.
 """
@@ -28,8 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from dvatool.design.absorber import Absorber, rolling_receptance_with
-from dvatool.design.optimise import MaterialSpring
 from dvatool.materials.models import Material
+from dvatool.materials.spring import MaterialSpring
 from dvatool.model.peaks import band_edges, find_peak, smallest_damping_ratio
 from dvatool.model.receptance import Spring
 from dvatool.model.wheelset import TWO_PI, TorsionModel
@@ -433,6 +433,49 @@ class Mounted:
             f = self.tuned_frequency_hz(temperature)
             return 0.5 * float(self.material.loss_factor(f, temperature))
         return self.absorber.equivalent_damping_ratio
+
+
+@dataclass(frozen=True)
+class RingSpring:
+    """A viscoelastic ring's spring ``k*(omega, T) = g G*(f, T)`` on one absorber of a design
+    batch (:mod:`dvatool.model.fastpeak`, the sensitivity studies).
+
+    The batch's ``stiffness`` and ``damping`` of that absorber are read as the ring's
+    values at its nominal tuning (``k_a = g G'(f_a, T_0)``, ``c_a = g G''(f_a, T_0) / omega_a``)
+    and scale the storage and loss parts of the spring at every frequency and temperature:
+    ``k*(omega, T) = k_a G'(f, T) / G'_0 + j c_a omega_a G''(f, T) / G''_0``, which is
+    ``g G*(f, T)`` for the nominal k_a, c_a (a factor on k_a scales g, a factor on c_a the
+    elastomer's loss modulus).
+    """
+
+    material: Material
+    omega_a: float  # [rad/s] nominal tuning omega_a = 2 pi f_a
+    storage0: float  # G'(f_a, T_0) [Pa]
+    loss0: float  # G''(f_a, T_0) [Pa]
+
+    def parts(
+        self, omega: np.ndarray, temperature: np.ndarray | float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(G' / G'_0, G'' / G''_0) at ``omega`` [rad/s] and ``temperature`` [degC]."""
+        g = self.material.complex_modulus(omega / (2.0 * np.pi), temperature)
+        return g.real / self.storage0, g.imag / self.loss0
+
+    def spring(
+        self,
+        omega: np.ndarray,
+        temperature: np.ndarray | float,
+        stiffness: np.ndarray | float,
+        damping: np.ndarray | float,
+    ) -> np.ndarray:
+        """k*(omega, T) for the batch's k_a, c_a. [N m/rad]"""
+        sp, lp = self.parts(omega, temperature)
+        storage, loss = stiffness * sp, (damping * self.omega_a) * lp
+        # filled in place, without the temporaries of ``storage + 1j * loss`` (the fast peak
+        # finder's inner loop)
+        out = np.empty(np.broadcast_shapes(np.shape(storage), np.shape(loss)), dtype=complex)
+        out.real = storage
+        out.imag = loss
+        return out
 
 
 def receptance_with_rings(

@@ -33,12 +33,12 @@ from dvatool.model.fastpeak import (
     DesignBatch,
     PeakSystem,
     PoleSeeds,
-    RingSpring,
     band_peaks,
     pole_seeds,
     receptance,
 )
 from dvatool.model.wheelset import TWO_PI, TorsionModel
+from dvatool.ring.mounted import RingSpring
 
 CHUNK = 16_384  # designs per chunk: bounds memory; also the Monte Carlo sampling block
 TRUNCATE_SIGMA = 4.0  # normal scatter is truncated at +-4 sigma
