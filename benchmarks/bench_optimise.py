@@ -96,7 +96,7 @@ def main() -> None:
         )
         t_base, (base, nfev, ok) = timed(lambda absorbers=absorbers: baseline(model, absorbers), 1)
         s_ep, s_ours, s_base = score(model, absorbers), score(model, ours), score(model, base)
-        evals = max(a.extra["evaluations"] for a in ours)
+        evals = max(a.optimisation.evaluations for a in ours)
         print(f"\n{label}")
         print(f"  equal peak      attenuation {fmt(s_ep)} dB")
         print(

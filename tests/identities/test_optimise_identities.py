@@ -13,12 +13,12 @@ from dvatool.config import load_config
 from dvatool.design.absorber import mode_attenuation
 from dvatool.design.optimise import (
     Goal,
-    _Problem,
     loss_factor_design,
     optimise_absorber,
     optimise_absorbers,
     scaled_model,
 )
+from dvatool.design.optimise.problem import OptimisationProblem
 from dvatool.design.run import build_model, design_absorbers
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
@@ -59,7 +59,7 @@ def test_fast_band_peak_equals_core_peak_finder(bench, tuning, damping, scale):
         stiffness=absorbers[0].stiffness * tuning**2, damping=absorbers[0].damping * damping
     )
     designs = [a1, absorbers[1]]
-    problem = _Problem(model, designs, "wheel_left")
+    problem = OptimisationProblem(model, designs, "wheel_left")
     target = problem.target(1, "peak", np.array([scale]), 0.005)
     fast = problem.measure(target, (problem.stiffness, problem.damping, problem.loss))[0]
     core = mode_attenuation(scaled_model(model, scale), designs, 1, "wheel_left").peak_with
@@ -70,8 +70,8 @@ def test_h_infinity_never_loses_against_equal_peak(bench):
     """Started from equal peak, the minimax can only go down (objective and attenuation)."""
     model, absorbers = bench
     a = optimise_absorber(model, absorbers[0], "wheel_left", Goal(), others=[absorbers[1]])
-    assert a.extra["objective_db"] <= a.extra["objective_equal_peak_db"]
-    assert a.extra["attenuation_gain_db"] >= 0.0
+    assert a.optimisation.objective_db <= a.optimisation.objective_equal_peak_db
+    assert a.optimisation.attenuation_gain_db >= 0.0
 
 
 def test_material_with_the_needed_loss_factor_loses_nothing(bench):
@@ -79,11 +79,11 @@ def test_material_with_the_needed_loss_factor_loses_nothing(bench):
     (2 zeta_opt, physics.md §3) reaches the unconstrained attenuation (to 0.05 dB)."""
     model, absorbers = bench
     first = loss_factor_design(model, absorbers[0], "wheel_left", 0.6, damping_model="voigt")
-    needed = first.extra["loss_factor_needed"]
+    needed = first.optimisation.comparison.loss_factor_needed
     again = loss_factor_design(model, absorbers[0], "wheel_left", needed, damping_model="voigt")
-    assert again.extra["attenuation_lost_db"] == pytest.approx(0.0, abs=0.05)
-    assert again.extra["attenuation_db"] == pytest.approx(
-        first.extra["attenuation_unconstrained_db"], abs=0.05
+    assert again.optimisation.comparison.attenuation_lost_db == pytest.approx(0.0, abs=0.05)
+    assert again.optimisation.attenuation_db == pytest.approx(
+        first.optimisation.comparison.attenuation_unconstrained_db, abs=0.05
     )
 
 
@@ -94,7 +94,7 @@ def test_hysteretic_material_is_a_loss_factor_on_the_spring(bench):
     a = loss_factor_design(model, absorbers[0], "wheel_left", 0.3)
     assert a.damping == 0.0 and a.loss_factor == pytest.approx(0.3)
     assert a.equivalent_damping_ratio == pytest.approx(0.15)
-    assert a.extra["damping_model"] == "hysteretic"
+    assert a.optimisation.damping_model == "hysteretic"
 
 
 def test_robust_design_trades_nominal_for_worst_case(bench):
@@ -103,10 +103,10 @@ def test_robust_design_trades_nominal_for_worst_case(bench):
     model, absorbers = bench
     robust = optimise_absorber(model, absorbers[0], "wheel_left", Goal(frequency_scatter=0.05))
     nominal = optimise_absorber(model, absorbers[0], "wheel_left", Goal())
-    e = robust.extra
-    assert e["attenuation_worst_db"] >= e["attenuation_worst_equal_peak_db"]
-    assert e["attenuation_worst_db"] <= e["attenuation_nominal_db"]
-    assert e["attenuation_nominal_db"] <= nominal.extra["attenuation_db"] + 1e-6
+    e = robust.optimisation.robust
+    assert e.attenuation_worst_db >= e.attenuation_worst_equal_peak_db
+    assert e.attenuation_worst_db <= e.attenuation_nominal_db
+    assert e.attenuation_nominal_db <= nominal.optimisation.attenuation_db + 1e-6
 
 
 def test_joint_design_wins_back_the_detuning_by_the_second_absorber(bench):
@@ -117,6 +117,6 @@ def test_joint_design_wins_back_the_detuning_by_the_second_absorber(bench):
     alone = mode_attenuation(model, absorbers[:1], 1, "wheel_left").attenuation_db
     designs = optimise_absorbers(model, absorbers, "wheel_left", [Goal(), Goal()])
     a1, a2 = designs
-    assert a1.extra["attenuation_db"] >= alone
-    assert a1.extra["attenuation_gain_db"] > 0 and a2.extra["attenuation_gain_db"] >= 0
-    assert a1.extra["joint"] and a1.extra["converged"] and a2.extra["converged"]
+    assert a1.optimisation.attenuation_db >= alone
+    assert a1.optimisation.attenuation_gain_db > 0 and a2.optimisation.attenuation_gain_db >= 0
+    assert a1.optimisation.joint and a1.optimisation.converged and a2.optimisation.converged

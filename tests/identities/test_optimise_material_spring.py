@@ -1,8 +1,8 @@
-"""One material-constrained tuning for every material spring (dvatool.design.optimise.MaterialSpring).
+"""One material-constrained tuning for every material spring (dvatool.materials.spring).
 
 The constant-loss-factor springs (hysteretic, Voigt) and a ring's g G*(f, T) go through the
-same routine, :func:`dvatool.design.optimise.material_design`; these tests check the springs at their
-tuning and that the cases that are the same physics give the same design.
+same routine, :func:`dvatool.design.optimise.material_design`; these tests check the springs at
+their tuning and that the cases that are the same physics give the same design.
 """
 
 from __future__ import annotations
@@ -84,8 +84,8 @@ def test_ring_of_a_constant_material_is_the_hysteretic_loss_factor_design(bench)
     assert ring.equivalent_damping_ratio == pytest.approx(hyst.equivalent_damping_ratio, rel=1e-6)
     # the ring is reported by its Kelvin-Voigt equivalent, the hysteretic spring by its eta
     assert ring.loss_factor == 0.0 and hyst.damping == 0.0
-    assert ring.extra["damping_model"] == "viscoelastic"
-    assert hyst.extra["damping_model"] == "hysteretic"
+    assert ring.optimisation.damping_model == "viscoelastic"
+    assert hyst.optimisation.damping_model == "hysteretic"
     for key in (
         "attenuation_db",
         "attenuation_unconstrained_db",
@@ -93,7 +93,9 @@ def test_ring_of_a_constant_material_is_the_hysteretic_loss_factor_design(bench)
         "loss_factor_given",
         "loss_factor_needed",
     ):
-        assert ring.extra[key] == pytest.approx(hyst.extra[key], abs=1e-5), key
+        assert ring.optimisation.record()[key] == pytest.approx(
+            hyst.optimisation.record()[key], abs=1e-5
+        ), key
 
 
 def test_installed_spring_is_the_absorber_it_describes(bench):
@@ -110,7 +112,9 @@ def test_installed_spring_is_the_absorber_it_describes(bench):
     )
     assert sprung.stiffness == pytest.approx(plain.stiffness, rel=1e-12)
     for key in ("attenuation_db", "attenuation_unconstrained_db", "loss_factor_needed"):
-        assert sprung.extra[key] == pytest.approx(plain.extra[key], rel=1e-12), key
+        assert sprung.optimisation.record()[key] == pytest.approx(
+            plain.optimisation.record()[key], rel=1e-12
+        ), key
     # and the spring is what counts: a stiffer one (A1 detuned x sqrt 2) moves A2's design
     stiffer = hysteretic_spring(0.3).bound(2.0 * a1.stiffness)
     moved = material_design(

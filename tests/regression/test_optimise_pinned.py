@@ -44,18 +44,18 @@ def test_one_by_one_h_infinity_bench():
 def test_loss_factor_bench_a1():
     result = run(bench(["loss-factor"], loss_factor=0.6, damping_model="voigt"))
     a1 = result.absorbers[0]
-    assert a1.extra["attenuation_db"] == pytest.approx(16.90, abs=0.01)
-    assert a1.extra["attenuation_unconstrained_db"] == pytest.approx(23.30, abs=0.01)
-    assert a1.extra["attenuation_lost_db"] == pytest.approx(6.40, abs=0.02)
+    assert a1.optimisation.attenuation_db == pytest.approx(16.90, abs=0.01)
+    assert a1.optimisation.comparison.attenuation_unconstrained_db == pytest.approx(23.30, abs=0.01)
+    assert a1.optimisation.comparison.attenuation_lost_db == pytest.approx(6.40, abs=0.02)
     assert a1.tuned_frequency_hz == pytest.approx(219.14, abs=0.05)
 
 
 def test_robust_h_infinity_bench_a1():
     result = run(bench(["h-infinity"], robust={"frequency_scatter": 0.05}))
-    e = result.absorbers[0].extra
-    assert e["attenuation_nominal_db"] == pytest.approx(22.879, abs=0.01)
-    assert e["attenuation_worst_db"] == pytest.approx(20.339, abs=0.01)
-    assert e["attenuation_worst_equal_peak_db"] == pytest.approx(20.011, abs=0.01)
+    e = result.absorbers[0].optimisation.robust
+    assert e.attenuation_nominal_db == pytest.approx(22.879, abs=0.01)
+    assert e.attenuation_worst_db == pytest.approx(20.339, abs=0.01)
+    assert e.attenuation_worst_equal_peak_db == pytest.approx(20.011, abs=0.01)
 
 
 def test_h2_bench_a1():

@@ -142,7 +142,7 @@ def test_design_loss_factor_tables_and_files(tmp_path):
 def test_non_convergence_is_a_warning_and_false_in_json(tmp_path, monkeypatch):
     """A search that cannot reach its optimum (here: bounds squeezed to +-0.1 % of the
     equal-peak tuning) says so on stderr and in the JSON, and still exits 0."""
-    import dvatool.design.optimise as optimise
+    import dvatool.design.optimise.search as optimise
 
     monkeypatch.setattr(optimise, "TUNING_RANGE", 1.001)
     data = copy.deepcopy(BASE)

@@ -87,11 +87,11 @@ def test_h_infinity_matches_nishihara_asami_2002(lam):
     absorber = optimise_absorber(undamped_host(), equal_peak_absorber(lam), "w", Goal())
     tuning, zeta = nishihara_asami(lam)
     k1 = (TWO_PI * F1) ** 2
-    assert absorber.extra["converged"]
+    assert absorber.optimisation.converged
     assert absorber.tuned_frequency_hz / F1 == pytest.approx(tuning, rel=1e-6)
     assert absorber.damping_ratio == pytest.approx(zeta, rel=2e-5)
     exact_peak = brute_force_peak(tuning, zeta, lam)
-    assert absorber.extra["objective_peak"] * k1 == pytest.approx(exact_peak, rel=1e-8)
+    assert absorber.optimisation.objective * k1 == pytest.approx(exact_peak, rel=1e-8)
     den_hartog_peak = brute_force_peak(1 / (1 + lam), np.sqrt(3 * lam / (8 * (1 + lam))), lam)
     assert exact_peak < den_hartog_peak
     # the fixed points bound every design from below: the exact optimum sits just above
@@ -112,7 +112,7 @@ def test_h2_matches_warburton_white_noise(lam):
     absorber = optimise_absorber(undamped_host(), equal_peak_absorber(lam), "w", goal)
     tuning = np.sqrt(1 + lam / 2) / (1 + lam)
     zeta = np.sqrt(lam * (1 + 3 * lam / 4) / (4 * (1 + lam) * (1 + lam / 2)))
-    assert absorber.extra["converged"]
+    assert absorber.optimisation.converged
     assert absorber.tuned_frequency_hz / F1 == pytest.approx(tuning, rel=1e-5)
     assert absorber.damping_ratio == pytest.approx(zeta, rel=1e-5)
 
@@ -136,7 +136,7 @@ def test_damped_host_optimum_beats_equal_peak_with_equal_peaks():
     model = undamped_host(zeta=0.02)
     start = equal_peak_absorber(0.05)
     absorber = optimise_absorber(model, start, "w", Goal())
-    assert absorber.extra["objective_db"] < absorber.extra["objective_equal_peak_db"] - 0.01
+    assert absorber.optimisation.objective_db < absorber.optimisation.objective_equal_peak_db - 0.01
 
     def mag(w):
         return np.abs(rolling_receptance_with(model, w, "w", [absorber]))
@@ -162,14 +162,15 @@ def test_loss_factor_on_bench_behaves_like_table_1_realised_row():
     model = build_model(config)
     a1 = design_absorbers(config, model)[0][0]
     design = loss_factor_design(model, a1, "wheel_left", 0.6, damping_model="voigt")
-    extra = design.extra
-    assert extra["converged"]
-    assert extra["loss_factor_given"] == pytest.approx(0.6)
-    assert extra["loss_factor_needed"] == pytest.approx(0.223, abs=0.005)
-    assert extra["attenuation_db"] < extra["attenuation_unconstrained_db"]
-    assert 3.0 < extra["attenuation_lost_db"] < 8.0
+    done = design.optimisation
+    vs_free = done.comparison
+    assert done.converged
+    assert vs_free.loss_factor_given == pytest.approx(0.6)
+    assert vs_free.loss_factor_needed == pytest.approx(0.223, abs=0.005)
+    assert done.attenuation_db < vs_free.attenuation_unconstrained_db
+    assert 3.0 < vs_free.attenuation_lost_db < 8.0
     realised = config_realised_attenuation()
-    assert realised < extra["attenuation_db"] < extra["attenuation_equal_peak_db"]
+    assert realised < done.attenuation_db < done.attenuation_equal_peak_db
 
 
 def config_realised_attenuation() -> float:

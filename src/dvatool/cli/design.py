@@ -68,7 +68,7 @@ def design(
         plot_path = out / f"receptance.{plot_format.value}"
         save_figure(plot_receptance(result), str(plot_path), fmt=plot_format.value)
         written.append(plot_path)
-        if any("converged" in a.extra for a in result.absorbers):
+        if any(a.optimisation is not None for a in result.absorbers):
             from dvatool.design.plots_optimisation import plot_optimisation
 
             opt_path = out / f"optimisation.{plot_format.value}"

@@ -7,7 +7,8 @@ Equal-peak (Den Hartog) tuning is seed Eqs. 1-2; the attenuation is physics.md �
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
+from typing import Any, Literal
 
 import numpy as np
 
@@ -61,11 +62,110 @@ def equal_peak_design(
 
 
 @dataclass(frozen=True)
+class Robustness:
+    """A robust design against host frequency scatter: its attenuation on the nominal host and
+    on the worst host when every torsional frequency is scaled by s in [1 - delta, 1 + delta]
+    (seed §3.5), the equal-peak start's worst case beside it. [-], [dB]"""
+
+    frequency_scatter: float  # delta [-]
+    attenuation_nominal_db: float
+    attenuation_worst_db: float
+    attenuation_worst_equal_peak_db: float
+
+
+@dataclass(frozen=True)
+class MaterialComparison:
+    """A material-constrained absorber against the unconstrained H-infinity optimum of the same
+    inertia (physics.md §3: the equal-peak optimum needs eta = 2 zeta_opt).
+
+    Attributes
+    ----------
+    loss_factor_given : eta = Im k* / Re k* of the absorber at its tuning. [-]
+    loss_factor_needed : 2 zeta of the unconstrained optimum. [-]
+    attenuation_unconstrained_db : that optimum's attenuation of the absorber's mode. [dB]
+    attenuation_lost_db : it minus the given absorber's. [dB]
+    """
+
+    loss_factor_given: float
+    loss_factor_needed: float
+    attenuation_unconstrained_db: float
+    attenuation_lost_db: float
+
+
+@dataclass(frozen=True)
+class Optimisation:
+    """How an optimised absorber was found and what it gains over its equal-peak start
+    (:func:`dvatool.design.optimise.optimise_absorbers`).
+
+    Attributes
+    ----------
+    criterion : "peak" (h-infinity, loss-factor) or "h2".
+    objective : the minimised measure, worst over the host scatter: the band maximum of |R|
+        [m/N] for a peak, ``int |R|^2 d omega`` [(m/N)^2 rad/s] for H2.
+    objective_db, objective_equal_peak_db : the criterion in dB re the wheelset without
+        absorbers, optimised and at the equal-peak start. [dB]
+    converged : the search reached a minimum inside its bounds.
+    evaluations : objective evaluations spent (one-by-one pass and joint polish).
+    joint : the absorbers were polished together.
+    convergence_message : why the search did not converge ("" when it did).
+    attenuation_db, attenuation_equal_peak_db : physics.md §2's attenuation of the absorber's
+        mode, all absorbers installed, optimised and at the start. [dB]
+    robust : the worst case under host frequency scatter (robust goals only).
+    damping_model : the material spring's model ("loss-factor" goals only).
+    comparison : against the unconstrained optimum ("loss-factor" goals, when compared).
+    """
+
+    criterion: Literal["peak", "h2"]
+    objective: float
+    objective_db: float
+    objective_equal_peak_db: float
+    converged: bool
+    evaluations: int
+    joint: bool
+    attenuation_db: float
+    attenuation_equal_peak_db: float
+    convergence_message: str = ""
+    robust: Robustness | None = None
+    damping_model: str | None = None
+    comparison: MaterialComparison | None = None
+
+    @property
+    def attenuation_gain_db(self) -> float:
+        """Attenuation gained over the equal-peak start. [dB]"""
+        return self.attenuation_db - self.attenuation_equal_peak_db
+
+    def record(self) -> dict[str, Any]:
+        """The flat record of the absorber's JSON and tables (SI, dB)."""
+        out: dict[str, Any] = {
+            # peak criteria: |R| in m/N; h2: int |R|^2 d omega in (m/N)^2 rad/s
+            f"objective_{self.criterion}": self.objective,
+            "objective_db": self.objective_db,
+            "objective_equal_peak_db": self.objective_equal_peak_db,
+            "converged": self.converged,
+            "evaluations": self.evaluations,
+            "joint": self.joint,
+        }
+        if not self.converged:
+            out["convergence_message"] = self.convergence_message
+        out["attenuation_db"] = self.attenuation_db
+        out["attenuation_equal_peak_db"] = self.attenuation_equal_peak_db
+        out["attenuation_gain_db"] = self.attenuation_gain_db
+        if self.robust is not None:
+            out.update(asdict(self.robust))
+        if self.damping_model is not None:
+            out["damping_model"] = self.damping_model
+        if self.comparison is not None:
+            out.update(asdict(self.comparison))
+        return out
+
+
+@dataclass(frozen=True)
 class Absorber:
     """One absorber on the axle: inertia on a Kelvin-Voigt (or hysteretic) spring.
 
     Attributes (SI): inertia [kg m^2], stiffness [N m/rad], damping [N m s/rad],
-    loss_factor [-] (hysteretic part, 0 for pure Kelvin-Voigt).
+    loss_factor [-] (hysteretic part, 0 for pure Kelvin-Voigt); ``optimisation``: how an
+    optimised absorber was found (None for equal-peak and given designs).
     """
 
     name: str
@@ -77,7 +177,7 @@ class Absorber:
     damping: float
     loss_factor: float = 0.0
     effective_inertia: float = float("nan")
-    extra: dict = field(default_factory=dict, compare=False)
+    optimisation: Optimisation | None = field(default=None, compare=False)
 
     @property
     def tuned_frequency_hz(self) -> float:

@@ -27,7 +27,7 @@ def equal_peak_versions(result: DesignResult) -> list[Absorber]:
     optimised absorber, the others unchanged."""
     out = []
     for a in result.absorbers:
-        if "converged" not in a.extra:
+        if a.optimisation is None:
             out.append(a)
             continue
         k = result.model.mode_position(a.mode)
@@ -71,10 +71,14 @@ def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
             f, db(result.receptance(f)), "-", color="tab:red", label="with absorber (optimised)"
         )
         robust = [
-            a for a in result.absorbers if a.mode == mode.mode and "frequency_scatter" in a.extra
+            a.optimisation.robust
+            for a in result.absorbers
+            if a.mode == mode.mode
+            and a.optimisation is not None
+            and a.optimisation.robust is not None
         ]
         if robust:
-            delta = robust[0].extra["frequency_scatter"]
+            delta = robust[0].frequency_scatter
             for s in (1 - delta, 1 + delta):
                 model = scaled_model(result.model, s)
                 r = rolling_receptance_with(model, w, result.station, result.absorbers)

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from dvatool.design.absorber import Absorber
 from dvatool.design.run import DesignResult
 from dvatool.io.render import Column, Table
 from dvatool.model.wheelset import TorsionModel
@@ -144,6 +145,30 @@ MODE_COLUMNS = [
 ]
 
 
+def absorber_record(model: TorsionModel, a: Absorber) -> dict[str, Any]:
+    """The JSON/table record of one absorber (SI, Hz), its optimisation record merged in."""
+    k = model.mode_position(a.mode)
+    rec = {
+        "name": a.name,
+        "mode": a.mode,
+        "station": a.station,
+        "method": a.method,
+        "mode_frequency_hz": float(model.frequencies_hz[k]),
+        "effective_inertia": a.effective_inertia,
+        "inertia_ratio": a.inertia_ratio,
+        "inertia": a.inertia,
+        "tuned_frequency_hz": a.tuned_frequency_hz,
+        "stiffness": a.stiffness,
+        "damping": a.damping,
+        "damping_ratio": a.damping_ratio,
+    }
+    if a.loss_factor:
+        rec["loss_factor"] = a.loss_factor
+    if a.optimisation is not None:
+        rec.update(a.optimisation.record())
+    return rec
+
+
 @dataclass(frozen=True)
 class DesignReport:
     """``dvatool design``: absorber parameters and per-mode attenuation."""
@@ -151,28 +176,7 @@ class DesignReport:
     result: DesignResult
 
     def absorber_records(self) -> list[dict[str, Any]]:
-        out = []
-        for a in self.result.absorbers:
-            k = self.result.model.mode_position(a.mode)
-            rec = {
-                "name": a.name,
-                "mode": a.mode,
-                "station": a.station,
-                "method": a.method,
-                "mode_frequency_hz": float(self.result.model.frequencies_hz[k]),
-                "effective_inertia": a.effective_inertia,
-                "inertia_ratio": a.inertia_ratio,
-                "inertia": a.inertia,
-                "tuned_frequency_hz": a.tuned_frequency_hz,
-                "stiffness": a.stiffness,
-                "damping": a.damping,
-                "damping_ratio": a.damping_ratio,
-            }
-            if a.loss_factor:
-                rec["loss_factor"] = a.loss_factor
-            rec.update(a.extra)
-            out.append(rec)
-        return out
+        return [absorber_record(self.result.model, a) for a in self.result.absorbers]
 
     def mode_records(self) -> list[dict[str, Any]]:
         return [
@@ -202,7 +206,12 @@ class DesignReport:
     def optimisation_tables(self) -> list[Table]:
         """Per optimised absorber: criterion value, dB gained over equal peak; loss factor
         needed vs given; worst case under frequency scatter (empty when nothing optimised)."""
-        rows = [r for r in self.absorber_records() if "converged" in r]
+        optimised = [
+            (a.optimisation, rec)
+            for a, rec in zip(self.result.absorbers, self.absorber_records(), strict=True)
+            if a.optimisation is not None
+        ]
+        rows = [rec for _, rec in optimised]
         if not rows:
             return []
         notes = [
@@ -212,7 +221,7 @@ class DesignReport:
             "designs / the optimised ones, all absorbers installed."
         ]
         out = [Table("Optimisation", OPTIMISATION_COLUMNS, rows, name="optimisation", notes=notes)]
-        lf = [r for r in rows if "loss_factor_needed" in r]
+        lf = [rec for o, rec in optimised if o.comparison is not None]
         if lf:
             notes = [
                 "η needed: 2 ζ of the unconstrained h-infinity optimum; free: its attenuation; "
@@ -227,7 +236,7 @@ class DesignReport:
                     notes=notes,
                 )
             )
-        rb = [r for r in rows if "attenuation_worst_db" in r]
+        rb = [rec for o, rec in optimised if o.robust is not None]
         if rb:
             notes = [
                 "worst: smallest attenuation when every host frequency is scaled by "

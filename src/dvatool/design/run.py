@@ -195,10 +195,11 @@ def optimise(
         model, absorbers, response_station(config), goals, joint=config.design.joint
     )
     for i, a in enumerate(designs):
-        if goals[i] is not None and not a.extra.get("converged", True):
+        done = a.optimisation
+        if goals[i] is not None and done is not None and not done.converged:
             warnings.append(
                 f"absorbers[{i}] ({a.name}): the {a.method} optimisation did not converge "
-                f"({a.extra.get('convergence_message', '')}); the design is the best found, "
+                f"({done.convergence_message}); the design is the best found, "
                 "not a verified optimum"
             )
     return designs

@@ -15,9 +15,10 @@ constraints, or the closest feasible ring (the same tuning and the largest inert
 With a real elastomer the damping is not free: the complex stiffness is ``g G*(f, T)`` with the
 ring's geometry factor ``g = 4 pi L / (1/r_i^2 - 1/r_o^2)`` [m^3], so choosing k_a fixes the
 damping (c_a = eta k_a / omega_a, Kelvin-Voigt equivalent at the tuning). That spring is a
-:class:`dvatool.materials.spring.MaterialSpring` of scale g (:func:`material_spring`); the material-
-constrained optimum over g for the given inertia is :func:`dvatool.design.optimise.material_design`,
-the same routine as the constant-loss-factor method's.
+:class:`dvatool.materials.spring.MaterialSpring` of scale g (:func:`material_spring`); the
+material-constrained optimum over g for the given inertia is
+:func:`dvatool.design.optimise.material_design`, the same routine as the constant-loss-factor
+method's.
 """
 
 from __future__ import annotations

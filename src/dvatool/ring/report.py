@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
-from dvatool.design.report import LOSS_FACTOR_COLUMNS, DesignReport
-from dvatool.design.run import DesignResult
+from dvatool.design.report import LOSS_FACTOR_COLUMNS, absorber_record
 from dvatool.io.render import Column, Table
 from dvatool.materials.models import MaterialLibrary
 from dvatool.ring.mounted import CONSTRAINT_NAMES
@@ -117,22 +116,20 @@ class RingReport:
         return {m.mode: m.equal_peak_attenuation_db for m in self.result.modes}
 
     def absorber_records(self) -> list[dict[str, Any]]:
-        """The core's absorber records (``dvatool design``), a ``"ring"`` record merged in."""
+        """The core's absorber records (``dvatool design``), a ``"ring"`` record added to each
+        absorber realised as a ring."""
         r = self.result
         rings = {d.index: d for d in r.designs}
         ideal_db = self._ideal_db()
-        absorbers = []
+        records = []
         for i, m in enumerate(r.mounted):
-            a = m.absorber
+            rec = absorber_record(r.model, m.absorber)
             if i in rings:
                 ring = ring_record(rings[i])
-                ring["equal_peak_attenuation_db"] = ideal_db.get(a.mode)
-                a = replace(a, extra={**a.extra, "ring": ring})
-            absorbers.append(a)
-        as_design = DesignResult(
-            name=r.name, model=r.model, station=r.station, absorbers=absorbers, modes=[]
-        )
-        return DesignReport(as_design).absorber_records()
+                ring["equal_peak_attenuation_db"] = ideal_db.get(m.absorber.mode)
+                rec["ring"] = ring
+            records.append(rec)
+        return records
 
     def mode_records(self) -> list[dict[str, Any]]:
         return [

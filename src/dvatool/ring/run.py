@@ -1,8 +1,8 @@
 """From a config with ``[absorbers.ring]`` sections to sized rings and their attenuation.
 
-The physics is in :mod:`dvatool.ring.mounted` and :mod:`dvatool.materials.models`; this module wires a
-validated :class:`~dvatool.config.Config` and a :class:`~dvatool.materials.models.MaterialLibrary` to
-them: the equal-peak design of the core (the ideal), then for every absorber with a ring the
+The physics is in :mod:`dvatool.ring.mounted` and :mod:`dvatool.materials.models`; this module
+wires a validated :class:`~dvatool.config.Config` and a
+:class:`~dvatool.materials.models.MaterialLibrary` to them: the equal-peak design of the core (the ideal), then for every absorber with a ring the
 material-constrained tuning (:func:`dvatool.design.optimise.material_design` with the ring's
 ``g G*(f, T)``), the sizing, the closest feasible ring when the constraints bind, the
 attenuation at the design temperature and over the temperature range, and the comparison with
@@ -306,9 +306,9 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
                 loss_factor=eta,
                 attenuation_db=by_mode[realised.mode],
                 sweep=sweep,
-                loss_factor_needed=vs_free["loss_factor_needed"],
-                attenuation_unconstrained_db=vs_free["attenuation_unconstrained_db"],
-                attenuation_lost_db=vs_free["attenuation_lost_db"],
+                loss_factor_needed=vs_free.loss_factor_needed,
+                attenuation_unconstrained_db=vs_free.attenuation_unconstrained_db,
+                attenuation_lost_db=vs_free.attenuation_lost_db,
             )
         )
     return RingResult(
