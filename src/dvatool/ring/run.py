@@ -2,10 +2,11 @@
 
 The physics is in :mod:`dvatool.ring.mounted` and :mod:`dvatool.materials.models`; this module
 wires a validated :class:`~dvatool.config.Config` and a
-:class:`~dvatool.materials.models.MaterialLibrary` to them: the equal-peak design of the core (the ideal), then for every absorber with a ring the
-material-constrained tuning (:func:`dvatool.design.optimise.material_design` with the ring's
-``g G*(f, T)``), the sizing, the closest feasible ring when the constraints bind, the
-attenuation at the design temperature and over the temperature range, and the comparison with
+:class:`~dvatool.materials.models.MaterialLibrary` to them: the equal-peak design of the core
+(the ideal), then for every absorber with a ring the material-constrained tuning
+(:func:`dvatool.design.optimise.material_design` with the ring's ``g G*(f, T)``), the sizing,
+the closest feasible ring when the constraints bind, the attenuation at the design temperature
+and over the temperature range, and the comparison with
 the unconstrained H-infinity optimum (:func:`dvatool.design.optimise.material_comparison`).
 """
 
