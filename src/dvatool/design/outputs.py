@@ -32,7 +32,7 @@ def outputs(result: DesignResult, options: OutputOptions) -> dict[str, bytes]:
 
         fmt = options.plot_format
         files[f"receptance.{fmt}"] = figure_bytes(plot_receptance(result), fmt)
-        if any("converged" in a.extra for a in result.absorbers):
+        if any(a.optimisation is not None for a in result.absorbers):
             files[f"optimisation.{fmt}"] = figure_bytes(plot_optimisation(result), fmt)
     return files
 

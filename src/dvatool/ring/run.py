@@ -1,11 +1,12 @@
 """From a config with ``[absorbers.ring]`` sections to sized rings and their attenuation.
 
-The physics is in :mod:`dvatool.ring.mounted` and :mod:`dvatool.materials.models`; this module wires a
-validated :class:`~dvatool.config.Config` and a :class:`~dvatool.materials.models.MaterialLibrary` to
-them: the equal-peak design of the core (the ideal), then for every absorber with a ring the
-material-constrained tuning (:func:`dvatool.design.optimise.material_design` with the ring's
-``g G*(f, T)``), the sizing, the closest feasible ring when the constraints bind, the
-attenuation at the design temperature and over the temperature range, and the comparison with
+The physics is in :mod:`dvatool.ring.mounted` and :mod:`dvatool.materials.models`; this module
+wires a validated :class:`~dvatool.config.Config` and a
+:class:`~dvatool.materials.models.MaterialLibrary` to them: the equal-peak design of the core
+(the ideal), then for every absorber with a ring the material-constrained tuning
+(:func:`dvatool.design.optimise.material_design` with the ring's ``g G*(f, T)``), the sizing,
+the closest feasible ring when the constraints bind, the attenuation at the design temperature
+and over the temperature range, and the comparison with
 the unconstrained H-infinity optimum (:func:`dvatool.design.optimise.material_comparison`).
 """
 
@@ -220,7 +221,7 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
             [Problem("absorbers", "no absorber has an [absorbers.ring] section: nothing to size")],
         )
     temps = {s.temperature for _, s in specs}
-    temperature = specs[0][1].temperature if specs else 20.0
+    temperature = specs[0][1].temperature
     if len(temps) > 1:
         warnings.append(
             f"rings have different design temperatures {sorted(temps)} degC; the wheelset is "
@@ -308,9 +309,9 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
                 loss_factor=eta,
                 attenuation_db=by_mode[realised.mode],
                 sweep=sweep,
-                loss_factor_needed=vs_free["loss_factor_needed"],
-                attenuation_unconstrained_db=vs_free["attenuation_unconstrained_db"],
-                attenuation_lost_db=vs_free["attenuation_lost_db"],
+                loss_factor_needed=vs_free.loss_factor_needed,
+                attenuation_unconstrained_db=vs_free.attenuation_unconstrained_db,
+                attenuation_lost_db=vs_free.attenuation_lost_db,
             )
         )
     return RingResult(

@@ -17,9 +17,10 @@ from typing import Any
 import numpy as np
 
 from dvatool.design.absorber import Absorber
-from dvatool.model.design_batch import DesignBatch, PeakSystem, RingSpring
+from dvatool.model.design_batch import DesignBatch, PeakSystem
 from dvatool.model.fastpeak import PoleSeeds, pole_seeds
 from dvatool.model.wheelset import TWO_PI, TorsionModel
+from dvatool.ring.mounted import RingSpring
 
 TRUNCATE_SIGMA = 4.0  # normal scatter is truncated at +-4 sigma
 
