@@ -1,4 +1,4 @@
-"""Sensitivity identities: the design point, zero scatter, reproducibility (issue 5)."""
+"""Sensitivity identities: the design point, zero scatter, reproducibility (docs/sensitivity.md)."""
 
 from __future__ import annotations
 

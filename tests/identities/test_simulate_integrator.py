@@ -1,6 +1,6 @@
-"""Identities of the roller-rig integrator (issue 9, docs/simulate.md "Accuracy").
+"""Identities of the roller-rig integrator (docs/simulate.md "Accuracy").
 
-- ETD2RK against scipy's Radau at tight tolerances on a 0.2 s window: 1 % (issue 9, point 4);
+- ETD2RK against scipy's Radau at tight tolerances on a 0.2 s window: 1 % (docs/simulate.md);
 - undamped free vibration without creep keeps its energy (round-off);
 - the quarter-scale run and its full-scale image (physics.md §5: time x e, forces x e^2, ...)
   give the same creepage history.

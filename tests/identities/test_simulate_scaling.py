@@ -1,5 +1,5 @@
 """`dvatool scale` then `dvatool simulate`: the full-scale image of the rig gives the rig's
-results as the similitude laws say (physics.md §5, seed §5.1; issue 9 point 6). Short run."""
+results as the similitude laws say (physics.md §5, seed §5.1; docs/simulate.md). Short run."""
 
 from __future__ import annotations
 

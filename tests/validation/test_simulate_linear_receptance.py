@@ -1,8 +1,8 @@
 """Small-shaker dwell steady state vs the core's linear frequency-domain receptance model.
 
-Source: issue 9, point 4 ("with a small shaker force and creep far from saturation, the
+Source: the acceptance rule of docs/simulate.md "Accuracy" ("with a small shaker force and creep far from saturation, the
 simulated steady-state response at a dwell frequency matches the linear frequency-domain
-receptance model of the core issue to 2 %"). The linear model closes the linearised creep law
+receptance model of the core to 2 %"). The linear model closes the linearised creep law
 (alpha, beta at the operating point) around the core's coupled rotational receptance
 (dvatool.model.receptance.coupled_receptance, Woodbury form, physics.md §2).
 """

@@ -11,7 +11,7 @@ to documents and :mod:`dvatool.scaling.report` prints it (``dvatool scale --expl
 :data:`SCALING_TABLE` is the ONE table giving the dimension (hence the power of e) of every
 numeric key of the input file (``toml``), of the JSON results (``json``: ``dvatool design``
 and ``dvatool modes`` with ``--format json``) and of the receptance CSV columns (``csv``). A
-numeric key missing from it is an error, never left unscaled; ``tests/unit/test_scale_table.py``
+numeric key missing from it is an error, never left unscaled; ``tests/unit/test_scaling_table.py``
 walks the pydantic schema of :class:`dvatool.config.Config` and fails for any numeric key that
 has no line here. To add a key: one line, ``Rule(scope, "section.list[].key", DIMENSION)``.
 

@@ -1,4 +1,4 @@
-"""The scaling table covers every numeric key of the schema and of the results (issue 6).
+"""The scaling table covers every numeric key of the schema and of the results (docs/scaling.md).
 
 The schema is walked generically (every field of every nested section, array and free-keyed
 table of :class:`dvatool.config.Config`), so a numeric key added to the schema later without a

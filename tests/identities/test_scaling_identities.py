@@ -1,4 +1,4 @@
-"""Similitude identities of ``dvatool scale`` (seed §5.1, Eq. 19; physics.md §5; issue 6).
+"""Similitude identities of ``dvatool scale`` (seed §5.1, Eq. 19; physics.md §5; docs/scaling.md).
 
 Scaling by e then by 1/e is the identity; the scaled model's modes are the originals x 1/e with
 the same shapes and modal inertias x e^5; the rolling-direction receptance obeys
