@@ -1,4 +1,5 @@
-"""Temperature as a sensitivity parameter: the realised ring's spring g G*(f, T) (docs/sensitivity.md).
+"""Temperature as a sensitivity parameter: the realised ring's spring g G*(f, T)
+(docs/sensitivity.md).
 
 The fast evaluator (poles of the spring frozen at the pole frequency, then Newton on |R|^2
 with the true k*(omega, T)) is checked against a dense grid of the core ring receptance

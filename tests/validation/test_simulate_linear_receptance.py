@@ -1,8 +1,9 @@
 """Small-shaker dwell steady state vs the core's linear frequency-domain receptance model.
 
-Source: the acceptance rule of docs/simulate.md "Accuracy" ("with a small shaker force and creep far from saturation, the
-simulated steady-state response at a dwell frequency matches the linear frequency-domain
-receptance model of the core to 2 %"). The linear model closes the linearised creep law
+Source: the acceptance rule of docs/simulate.md "Accuracy" ("with a small shaker force and
+creep far from saturation, the simulated steady-state response at a dwell frequency matches
+the linear frequency-domain receptance model of the core to 2 %"). The linear model closes the
+linearised creep law
 (alpha, beta at the operating point) around the core's coupled rotational receptance
 (dvatool.model.receptance.coupled_receptance, Woodbury form, physics.md §2).
 """
