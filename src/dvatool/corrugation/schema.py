@@ -22,6 +22,7 @@ class CreepSpec(Section):
     adhesion_reduction: Positive = 1.0  # Polach k_A [-]
     slip_reduction: Positive = 1.0  # Polach k_S [-]
     c11: Positive | None = None  # Kalker's C11 [-]; default: his table at the Hertz a/b
+    combined: bool = False  # simulate: longitudinal + lateral creep (Polach 2005; SHE 1983)
 
 
 class OperationSpec(Section):

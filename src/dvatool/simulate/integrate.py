@@ -23,9 +23,12 @@ from dvatool.simulate.model import (
     OperatingPoint,
     RigModel,
     StateSpace,
+    combined_operating_point,
+    frozen_lateral_creep,
     operating_point,
     state_space,
 )
+from dvatool.wheelrail.creep import CombinedCreepLaw
 
 # --------------------------------------------------------------------------------------------
 # The exponential integrator's matrices
@@ -169,6 +172,7 @@ class Simulation:
     point: OperatingPoint
     space: StateSpace
     time_step: float
+    contact_creeps: tuple[CreepFunction, ...] | None = None  # per contact, for the tables
 
     def run(
         self,
@@ -239,7 +243,8 @@ class Simulation:
         for i in range(len(self.rig.contacts)):
             n_lo, n_hi = float(loads[:, i].min()), float(loads[:, i].max())
             pad = 0.02 * max(n_hi - n_lo, 1e-3 * abs(n_hi))
-            out.append(creep_table(self.creep, (lo, hi), (n_lo - pad, n_hi + pad)))
+            creep = self.contact_creeps[i] if self.contact_creeps else self.creep
+            out.append(creep_table(creep, (lo, hi), (n_lo - pad, n_hi + pad)))
         return out
 
     def _history(self, t: np.ndarray, z: np.ndarray, shaker: np.ndarray, steps: int) -> TimeHistory:
@@ -330,7 +335,33 @@ class Simulation:
         return ref.y
 
 
-def prepare(rig: RigModel, creep: CreepFunction, *, time_step: float = 5.0e-5) -> Simulation:
-    """Operating point, linearised state space and the integrator's step for ``rig``."""
-    point = operating_point(rig, creep)
-    return Simulation(rig, creep, point, state_space(rig, point), float(time_step))
+def prepare(
+    rig: RigModel,
+    creep: CreepFunction,
+    *,
+    time_step: float = 5.0e-5,
+    combined: CombinedCreepLaw | None = None,
+    lateral_force: float = 0.0,
+) -> Simulation:
+    """Operating point, linearised state space and the integrator's step for ``rig``.
+
+    With ``combined`` (a :class:`~dvatool.wheelrail.creep.CombinedCreepLaw`) the operating point
+    also solves the lateral equilibrium ``sum F_y = lateral_force`` [N]
+    (:func:`~dvatool.simulate.model.combined_operating_point`) and the simulation runs with the
+    longitudinal creep law at that lateral creepage (``creep`` is then not used): the lateral
+    creepage stays at its steady value (no lateral or yaw dynamics, docs/simulate.md).
+    """
+    if combined is None:
+        point = operating_point(rig, creep)
+        return Simulation(rig, creep, point, state_space(rig, point), float(time_step))
+    point = combined_operating_point(rig, combined, lateral_force)
+    nu_y = point.lateral_creepage
+    per_contact = tuple(frozen_lateral_creep(combined, float(n)) for n in nu_y)
+    return Simulation(
+        rig,
+        frozen_lateral_creep(combined, nu_y),
+        point,
+        state_space(rig, point),
+        float(time_step),
+        contact_creeps=per_contact,
+    )

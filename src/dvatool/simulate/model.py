@@ -29,12 +29,13 @@ linear part, and the frequency-domain prediction :func:`linear_velocity_response
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from dvatool.design.absorber import Absorber
 from dvatool.model.wheelset import TWO_PI, TorsionModel
+from dvatool.wheelrail.creep import CombinedCreepLaw
 
 # A creep law: (creepage [-], normal force [N]) -> (F [N], dF/dnu [N], dF/dN [-]), vectorised.
 CreepFunction = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
@@ -283,7 +284,12 @@ def assemble_rig(
 
 @dataclass(frozen=True)
 class OperatingPoint:
-    """Steady rolling without shaker force: reference speed, creepages, forces, slopes."""
+    """Steady rolling without shaker force: reference speed, creepages, forces, slopes.
+
+    With combined creep (:func:`combined_operating_point`) also the common lateral creepage
+    that carries the lateral force, the lateral creep forces and each contact's 2 x 2 creep
+    Jacobian; ``beta`` and ``alpha`` are then dF_x/dnu_x and dF_x/dN at that lateral creepage.
+    """
 
     reference_speed: float  # Omega_ref [rad/s]
     creepage: np.ndarray  # nu_i [-]
@@ -291,12 +297,13 @@ class OperatingPoint:
     beta: np.ndarray  # dF/dnu [N]
     alpha: np.ndarray  # dF/dN [-]
     static_displacement: np.ndarray  # x_ss [rad]
+    lateral_creepage: np.ndarray | None = None  # nu_y,i [-] (combined creep only)
+    lateral_force: np.ndarray | None = None  # F_y,i [N]
+    creep_jacobian: np.ndarray | None = None  # (n_c, 2, 2) dF_(x,y)/dnu_(x,y) [N]
 
 
-def operating_point(rig: RigModel, creep: CreepFunction) -> OperatingPoint:
-    """Steady state: Omega_ref from zero net creep torque on the free (rigid-body) motions, then
-    the static twist ``K x = B^T T`` (least squares along the free motions).
-    """
+def _reference_speed(rig: RigModel, creep: CreepFunction) -> float:
+    """Omega_ref: zero net creep torque on the free (rigid-body) motion. [rad/s]"""
     from scipy.linalg import null_space
     from scipy.optimize import brentq
 
@@ -306,31 +313,101 @@ def operating_point(rig: RigModel, creep: CreepFunction) -> OperatingPoint:
     free = null_space(rig.stiffness)  # rigid-body motions (with the absorbers following)
     weights = rig.contact_map @ free  # (n_c, n_free)
 
-    def creepage(omega: float) -> np.ndarray:
-        return r * omega / v - 1.0
-
     def net_torque(omega: float) -> float:
-        f = creep(creepage(omega), n0)[0]
+        f = creep(r * omega / v - 1.0, n0)[0]
         return float(np.sum(weights[:, 0] * r * f)) if weights.size else 0.0
 
     nominal = v / float(np.mean(r))
-    if weights.size:
-        lo, hi = v / r.max(), v / r.min()
-        lo, hi = lo * (1.0 - 1e-9), hi * (1.0 + 1e-9)
-        g_lo, g_hi = net_torque(lo), net_torque(hi)
-        if g_lo == 0.0 or abs(hi - lo) < 1e-12 * hi:
-            omega_ref = lo if g_lo == 0.0 else nominal
-        elif g_lo * g_hi > 0.0:
-            omega_ref = nominal  # no creep torque anywhere (e.g. creep off)
-        else:
-            omega_ref = brentq(net_torque, lo, hi, xtol=1e-14 * hi, rtol=1e-15)
-    else:
-        omega_ref = nominal
-    nu = creepage(omega_ref)
-    f, beta, alpha = (np.asarray(a, dtype=float) for a in creep(nu, n0))
+    if not weights.size:
+        return nominal
+    lo, hi = v / r.max(), v / r.min()
+    lo, hi = lo * (1.0 - 1e-9), hi * (1.0 + 1e-9)
+    g_lo, g_hi = net_torque(lo), net_torque(hi)
+    if g_lo == 0.0 or abs(hi - lo) < 1e-12 * hi:
+        return lo if g_lo == 0.0 else nominal
+    if g_lo * g_hi > 0.0:
+        return nominal  # no creep torque anywhere (e.g. creep off)
+    return float(brentq(net_torque, lo, hi, xtol=1e-14 * hi, rtol=1e-15))
+
+
+def operating_point(rig: RigModel, creep: CreepFunction) -> OperatingPoint:
+    """Steady state: Omega_ref from zero net creep torque on the free (rigid-body) motions, then
+    the static twist ``K x = B^T T`` (least squares along the free motions).
+    """
+    r = rig.radii
+    omega_ref = _reference_speed(rig, creep)
+    nu = r * omega_ref / rig.speed - 1.0
+    f, beta, alpha = (np.asarray(a, dtype=float) for a in creep(nu, rig.loads))
     torque = rig.contact_map.T @ (-r * f)
     x_ss = np.linalg.lstsq(rig.stiffness, torque, rcond=None)[0]
     return OperatingPoint(float(omega_ref), nu, f, beta, alpha, x_ss)
+
+
+def frozen_lateral_creep(law: CombinedCreepLaw, lateral_creepage: object) -> CreepFunction:
+    """The longitudinal creep function ``(F_x, dF_x/dnu_x, dF_x/dN)`` of a combined law at a
+    fixed lateral creepage (scalar, or one per contact on the last axis). [-]"""
+    nu_y = np.asarray(lateral_creepage, dtype=float)
+
+    def evaluate(nu: np.ndarray, load: np.ndarray):
+        p = law.evaluate(nu, nu_y, load)
+        return p.force_x, p.jacobian[..., 0, 0], p.d_force_d_load[..., 0]
+
+    return evaluate
+
+
+def combined_operating_point(
+    rig: RigModel, law: CombinedCreepLaw, lateral_force: float
+) -> OperatingPoint:
+    """Steady state with combined creep: Omega_ref and the lateral creepage nu_y.
+
+    The two unknowns solve the torque balance (zero net creep torque on the rigid-body mode,
+    as :func:`operating_point`) and the lateral equilibrium ``sum_i F_y,i = lateral_force``:
+    the lateral force is carried by lateral creep at both contacts (a steady yaw angle of the
+    wheelset, ``nu_y = -psi``, common to both: no spin, no lateral or yaw dynamics). Nested
+    Brent solves: Omega_ref for each trial nu_y, then nu_y.
+
+    Raises
+    ------
+    ValueError : the lateral force exceeds what the contacts can carry (lateral sliding).
+    """
+    from scipy.optimize import brentq
+
+    r, v, loads = rig.radii, rig.speed, rig.loads
+
+    def lateral_sum(nu_y: float) -> float:
+        omega = _reference_speed(rig, frozen_lateral_creep(law, nu_y))
+        p = law.evaluate(r * omega / v - 1.0, nu_y, loads)
+        return float(np.sum(p.force_y))
+
+    nu_y = 0.0
+    if lateral_force != 0.0:
+        sign = float(np.sign(lateral_force))
+        hi = 1e-4
+        while sign * lateral_sum(sign * hi) < abs(lateral_force):
+            hi *= 2.0
+            if hi > 1.0:
+                raise ValueError(
+                    f"the lateral force {lateral_force:.6g} N exceeds the lateral adhesion of "
+                    "the contacts (the wheelset would slide sideways)"
+                )
+        nu_y = float(
+            brentq(
+                lambda s: lateral_sum(s) - lateral_force,
+                0.0,
+                sign * hi,
+                xtol=1e-15,
+                rtol=1e-13,
+            )
+        )
+    creep = frozen_lateral_creep(law, nu_y)
+    base = operating_point(rig, creep)
+    p = law.evaluate(base.creepage, nu_y, loads)
+    return replace(
+        base,
+        lateral_creepage=np.full(len(rig.contacts), nu_y),
+        lateral_force=np.asarray(p.force_y, dtype=float),
+        creep_jacobian=np.asarray(p.jacobian, dtype=float),
+    )
 
 
 # --------------------------------------------------------------------------------------------

@@ -32,6 +32,7 @@ from dvatool.simulate.model import (
     creep_function,
     rolling_radii,
 )
+from dvatool.wheelrail.creep import CombinedCreepLaw
 
 # --------------------------------------------------------------------------------------------
 # Config -> model
@@ -55,6 +56,10 @@ class RigSetup:
     creep: Any  # CreepFunction
     lateral_offset: float
     warnings: list[str] = field(default_factory=list)
+    combined: CombinedCreepLaw | None = None  # [creep] combined = true
+    lateral_force: float = 0.0  # F_y carried by lateral creep (combined creep) [N]
+    load_transfer: float = 0.0  # dN = F_y h / (2 b0), + on the first contact [N]
+    file: str = "<config>"  # for error messages
 
 
 def read_load_series(path: Path, file: str) -> LoadSeries:
@@ -94,7 +99,12 @@ def read_load_series(path: Path, file: str) -> LoadSeries:
 def rig_setup(config: Config, file: str = "<config>") -> RigSetup:
     """Model, absorbers, contacts, excitation and creep law of a config with a ``[rig]``."""
     from dvatool.design.run import build_model, design_absorbers
-    from dvatool.wheelrail.creep import creep_law_from_spec
+    from dvatool.simulate.schema import load_transfer
+    from dvatool.wheelrail.creep import (
+        KALKER_CIRCULAR_C22_OVER_C11,
+        CombinedCreepLaw,
+        creep_law_from_spec,
+    )
 
     rig = config.rig
     if rig is None:
@@ -115,7 +125,9 @@ def rig_setup(config: Config, file: str = "<config>") -> RigSetup:
     elif rig.lateral_force is not None and rig.lateral_stiffness:
         y = rig.lateral_force / rig.lateral_stiffness
     radii = rig.rolling_radii or rolling_radii(r0, rig.conicity, y)
-    loads = rig.wheel_loads or (rig.wheel_load, rig.wheel_load)
+    transfer = load_transfer(rig)
+    static = rig.wheel_loads or (rig.wheel_load, rig.wheel_load)
+    loads = (static[0] + transfer, static[1] - transfer)
     contacts = [
         Contact(name, float(radii[i]), float(loads[i]), shaker=(i == shaker))
         for i, name in enumerate(names)
@@ -148,6 +160,12 @@ def rig_setup(config: Config, file: str = "<config>") -> RigSetup:
         reference_load=rig.wheel_load,
         speed=rig.speed,
     )
+    combined = None
+    if spec.combined:
+        lateral = rig.lateral_creep_coefficient or (
+            rig.creep_coefficient * KALKER_CIRCULAR_C22_OVER_C11
+        )
+        combined = CombinedCreepLaw(law, lateral_coefficient=lateral)
     stride = max(int(round(1.0 / (rig.solver.output_rate_hz * rig.solver.time_step))), 1)
     return RigSetup(
         model=model,
@@ -163,6 +181,10 @@ def rig_setup(config: Config, file: str = "<config>") -> RigSetup:
         creep=creep_function(law),
         lateral_offset=float(y),
         warnings=warnings,
+        combined=combined,
+        lateral_force=float(rig.lateral_force or 0.0),
+        load_transfer=float(transfer),
+        file=file,
     )
 
 
@@ -174,7 +196,16 @@ def simulation(setup: RigSetup, *, with_absorbers: bool) -> Simulation:
         speed=setup.speed,
         relaxation_length=setup.relaxation_length,
     )
-    return prepare(rig, setup.creep, time_step=setup.time_step)
+    try:
+        return prepare(
+            rig,
+            setup.creep,
+            time_step=setup.time_step,
+            combined=setup.combined,
+            lateral_force=setup.lateral_force,
+        )
+    except ValueError as exc:  # lateral force beyond the lateral adhesion
+        raise ConfigError(setup.file, [Problem("rig.lateral_force", str(exc))]) from None
 
 
 # --------------------------------------------------------------------------------------------

@@ -48,6 +48,9 @@ class RigSpec(Section):
     lateral_stiffness: Positive | None = None  # N/m
     rolling_radii: tuple[Positive, Positive] | None = None  # m, given directly
     creep_coefficient: Positive  # N, Kalker C = G a b C11 at wheel_load
+    lateral_creep_coefficient: Positive | None = None  # N, G a b C22 (default C x 3.67/4.12)
+    lateral_force_height: NonNegative | None = None  # m, h of the lateral force above contact
+    half_gauge: Positive | None = None  # m, b0: half the lateral distance between contacts
     relaxation_length: NonNegative = 0.0  # m, 0: quasi-static creep
     excitation: RigExcitationSpec = RigExcitationSpec()
     solver: RigSolverSpec = RigSolverSpec()
@@ -118,6 +121,7 @@ def rig_problems(config: Config, stations: list[str]) -> list[Problem]:
         out.append(
             Problem("rig.conicity", "conicity x lateral offset must be < the rolling radius")
         )
+    out.extend(_load_transfer_problems(config))
     ex = rig.excitation
     if ex.kind == "dwell" and ex.frequency_hz is None:
         out.append(Problem("rig.excitation.frequency_hz", 'missing: kind "dwell" needs it'))
@@ -125,8 +129,10 @@ def rig_problems(config: Config, stations: list[str]) -> list[Problem]:
         out.append(Problem("rig.excitation.file", 'missing: kind "series" needs a CSV file'))
     if ex.kind != "series" and ex.file is not None:
         out.append(Problem("rig.excitation.file", 'only used with kind = "series"'))
+    transfer = load_transfer(rig)
     loads = rig.wheel_loads or (rig.wheel_load, rig.wheel_load)
-    if ex.kind != "series" and ex.amplitude >= min(loads):
+    loads = (loads[0] + transfer, loads[1] - transfer)
+    if ex.kind != "series" and 0.0 < min(loads) <= ex.amplitude:
         out.append(
             Problem(
                 "rig.excitation.amplitude",
@@ -150,6 +156,56 @@ def rig_problems(config: Config, stations: list[str]) -> list[Problem]:
                 "rig.solver.output_rate_hz",
                 f"must be <= 1 / time_step = {1.0 / solver.time_step:.6g} Hz "
                 f"(got {show_value(solver.output_rate_hz)})",
+            )
+        )
+    return out
+
+
+def load_transfer(rig: RigSpec) -> float:
+    """Roll-moment load transfer ``dN = F_y h / (2 b0)`` (0 without both h and b0). [N]
+
+    The lateral force F_y at height h above the contacts tips the wheelset towards the side it
+    points to: the first contact (``contact_stations[0]``, on the side of a positive lateral
+    force and offset, the larger rolling radius) gains dN, the second loses it
+    (docs/simulate.md "Load transfer").
+    """
+    if rig.lateral_force is None or rig.lateral_force_height is None or rig.half_gauge is None:
+        return 0.0
+    return rig.lateral_force * rig.lateral_force_height / (2.0 * rig.half_gauge)
+
+
+def _load_transfer_problems(config: Config) -> list[Problem]:
+    rig = config.rig
+    assert rig is not None
+    out: list[Problem] = []
+    given = (rig.lateral_force_height is not None, rig.half_gauge is not None)
+    if given[0] != given[1]:
+        missing = "half_gauge" if given[0] else "lateral_force_height"
+        out.append(
+            Problem(
+                f"rig.{missing}",
+                "missing: the load transfer needs both lateral_force_height and half_gauge",
+            )
+        )
+    if all(given) and rig.lateral_force is None:
+        out.append(
+            Problem(
+                "rig.lateral_force_height",
+                "only used with lateral_force (the load transfer is F_y h / (2 b0))",
+            )
+        )
+    if rig.lateral_creep_coefficient is not None and not (config.creep and config.creep.combined):
+        out.append(
+            Problem("rig.lateral_creep_coefficient", "only used with [creep] combined = true")
+        )
+    dn = load_transfer(rig)
+    loads = rig.wheel_loads or (rig.wheel_load, rig.wheel_load)
+    if dn and abs(dn) >= (loads[1] if dn > 0 else loads[0]):
+        out.append(
+            Problem(
+                "rig.lateral_force_height",
+                f"the load transfer F_y h / (2 b0) = {show_value(abs(dn))} N lifts a wheel "
+                f"(static loads {show_value(loads[0])}, {show_value(loads[1])} N)",
             )
         )
     return out

@@ -332,3 +332,139 @@ def creep_law_from_spec(
         adhesion_reduction=spec.adhesion_reduction,  # type: ignore[attr-defined]
         slip_reduction=spec.slip_reduction,  # type: ignore[attr-defined]
     )
+
+
+# --------------------------------------------------------------------------------------------
+# Combined longitudinal + lateral creep (Polach 2005 [3]; Shen-Hedrick-Elkins [2])
+# --------------------------------------------------------------------------------------------
+
+# Kalker's coefficients of a circular contact at Poisson's ratio 0.25 ([1], Table E3, a/b = 1):
+# C11 = 4.12 (longitudinal), C22 = 3.67 (lateral). Their ratio gives a lateral creep
+# coefficient G a b C22 from a longitudinal one where only the latter is known.
+KALKER_CIRCULAR_C22_OVER_C11 = 3.67 / 4.12
+
+
+@dataclass(frozen=True)
+class CombinedCreepForce:
+    """Creep forces and their partial derivatives at (nu_x, nu_y, N); leading axes broadcast.
+
+    ``jacobian[..., i, j] = dF_i / dnu_j`` (i, j: 0 = longitudinal x, 1 = lateral y) [N];
+    ``d_force_d_load[..., i] = dF_i / dN`` [-].
+    """
+
+    force_x: np.ndarray  # [N]
+    force_y: np.ndarray  # [N]
+    jacobian: np.ndarray  # (..., 2, 2) [N]
+    d_force_d_load: np.ndarray  # (..., 2) [-]
+
+
+@dataclass(frozen=True)
+class CombinedCreepLaw:
+    """Longitudinal and lateral creep forces from one saturation law of the resultant.
+
+    Both rules share the magnitude ``F = mu(nu) N g(x)`` of :class:`CreepLaw` with the
+    normalised resultant ``x = q / (mu N)``, ``q = sqrt((C_x nu_x)^2 + (C_y nu_y)^2)`` and the
+    friction at the resultant creepage ``nu = sqrt(nu_x^2 + nu_y^2)``; they differ in the
+    direction of the force:
+
+    - ``polach`` (law ``"polach"``; Polach 2005 [3], §2, the combined form of his 1999/2000
+      method): the force points along the resultant creepage, ``F_x = F nu_x / nu``,
+      ``F_y = F nu_y / nu``, with Kalker's coefficient blended by the direction,
+      ``C = sqrt((C11 nu_x / nu)^2 + (C22 nu_y / nu)^2)`` so that ``C nu = q`` and
+      ``eps = pi G a b C nu / (4 mu N)`` (his gradient of tangential stress, ``pi x / 4``).
+    - ``shen-hedrick-elkins`` (every other law; Shen, Hedrick & Elkins 1983 [2]): Kalker's
+      linear forces ``(C_x nu_x, C_y nu_y)`` scaled down together by ``F / q``; for
+      ``kalker-linear`` (g = x) this is exactly Kalker's linear theory.
+
+    The two agree when ``C_x = C_y``; with ``nu_y = 0`` both give :class:`CreepLaw`'s
+    ``F_x(nu_x, N)`` (the tests check both). The spin creepage and Polach's spin correction
+    are not included: dvatool's rig has no contact-angle geometry (docs/simulate.md).
+
+    Derivatives (analytic; the tests check them against central differences). With the force
+    direction ``d = w / |w|``, ``w = (k_x nu_x, k_y nu_y)`` (``k = 1`` for polach, ``k = C``
+    for shen-hedrick-elkins):
+
+        dF/dnu_j   = N mu'(nu) (nu_j / nu) (g - x g') + g' C_j^2 nu_j / q
+        dF_i/dnu_j = (dF/dnu_j) d_i + F k_j (delta_ij - d_i d_j) / |w|
+        dF_i/dN    = mu (g - x g' / 3) d_i                   (C ∝ N^(2/3), at fixed creepages)
+
+    Parameters
+    ----------
+    longitudinal : the longitudinal law (its saturation function, friction, C_x = C11 form).
+    lateral_coefficient : Kalker's lateral creep coefficient C_y = G a b C22 at the
+        longitudinal law's reference load. [N]
+    """
+
+    longitudinal: CreepLaw
+    lateral_coefficient: float
+
+    @property
+    def rule(self) -> str:
+        return "polach" if self.longitudinal.law == "polach" else "shen-hedrick-elkins"
+
+    def evaluate(
+        self, creepage_x: np.ndarray, creepage_y: np.ndarray, normal_force: np.ndarray
+    ) -> CombinedCreepForce:
+        """F_x, F_y, the 2 x 2 creep Jacobian and dF/dN at (nu_x, nu_y, N), broadcast."""
+        law = self.longitudinal
+        nx, ny, n = np.broadcast_arrays(
+            np.asarray(creepage_x, dtype=float),
+            np.asarray(creepage_y, dtype=float),
+            np.asarray(normal_force, dtype=float),
+        )
+        loaded = n > 0.0
+        n_safe = np.where(loaded, n, 1.0)
+        scale = law.creep_stiffness(n_safe) / law.creep_coefficient
+        cx = law.creep_coefficient * scale
+        cy = self.lateral_coefficient * scale
+        nu = np.hypot(nx, ny)
+        q = np.hypot(cx * nx, cy * ny)
+        moving = q > 0.0
+        nu_safe = np.where(moving, nu, 1.0)
+        q_safe = np.where(moving, q, 1.0)
+        mu, dmu = law._mu(nu)
+        x = q / (mu * n_safe)
+        g, dg = saturation(
+            law.law,
+            x,
+            adhesion_reduction=law.adhesion_reduction,
+            slip_reduction=law.slip_reduction,
+        )
+        force = mu * n_safe * g
+        rest = g - x * dg
+        nus = (nx, ny)
+        cs = (cx, cy)
+        ks = (np.ones_like(cx), np.ones_like(cx)) if self.rule == "polach" else cs
+        w = (ks[0] * nx, ks[1] * ny)
+        w_norm = np.where(moving, np.hypot(*w), 1.0)
+        d = (w[0] / w_norm, w[1] / w_norm)
+        d_f = [
+            n_safe * dmu * (nus[j] / nu_safe) * rest + dg * cs[j] ** 2 * nus[j] / q_safe
+            for j in range(2)
+        ]
+        jac = np.empty(nx.shape + (2, 2))
+        for i in range(2):
+            for j in range(2):
+                delta = 1.0 if i == j else 0.0
+                jac[..., i, j] = d_f[j] * d[i] + force * ks[j] * (delta - d[i] * d[j]) / w_norm
+        # at zero creepage: Kalker's diagonal slopes g'(0) C (the limit along each axis)
+        g0 = saturation(
+            law.law,
+            np.zeros(1),
+            adhesion_reduction=law.adhesion_reduction,
+            slip_reduction=law.slip_reduction,
+        )[1][0]
+        still = ~moving
+        jac[..., 0, 0] = np.where(still, g0 * cx, jac[..., 0, 0])
+        jac[..., 1, 1] = np.where(still, g0 * cy, jac[..., 1, 1])
+        jac[..., 0, 1] = np.where(still, 0.0, jac[..., 0, 1])
+        jac[..., 1, 0] = np.where(still, 0.0, jac[..., 1, 0])
+        d_load_mag = mu * (g - x * dg / 3.0)
+        d_load = np.stack([d_load_mag * d[0], d_load_mag * d[1]], axis=-1)
+        off = ~loaded
+        return CombinedCreepForce(
+            force_x=np.where(loaded, force * d[0], 0.0),
+            force_y=np.where(loaded, force * d[1], 0.0),
+            jacobian=np.where(off[..., None, None], 0.0, jac),
+            d_force_d_load=np.where(off[..., None], 0.0, d_load),
+        )
