@@ -40,3 +40,19 @@ def test_scaled_rig_results_follow_the_scaling_laws(tmp_path):
     assert f["limit_cycle_area_without"] == pytest.approx(b["limit_cycle_area_without"] * e**2)
     assert f["creepage_peak_frequency_hz"] == pytest.approx(b["creepage_peak_frequency_hz"] / e)
     assert f["first_torsion_frequency_hz"] == pytest.approx(234.49 / e)
+    # every numeric key by its rule (scaling/rules.py): the scaled bench JSON is the full run's
+    from dvatool.scaling.rules import TABLE
+    from dvatool.scaling.scale import numeric_leaves, scale_tree
+
+    image, problems = scale_tree(b, e, TABLE.scope("json"))
+    assert not problems, problems
+    got = dict(numeric_leaves(f))
+    checked = 0
+    for loc, value in numeric_leaves(image):
+        if loc == ("wall_time_s",):
+            continue
+        assert got[loc] == pytest.approx(value, rel=1e-6, abs=1e-12 * max(1.0, abs(value))), loc
+        checked += 1
+    assert checked > 60
+    for key in ("peak_ratio_cap", "linear_peak_ratio", "contact_damping_ratio"):
+        assert b[key] is not None

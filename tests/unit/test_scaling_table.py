@@ -198,7 +198,21 @@ def _payloads() -> list[dict]:
     raw["absorbers"] = raw["absorbers"][:1]
     raw["absorbers"][0]["method"] = "h2"
     out.append(DesignReport(run_design(parse_config(raw))).payload())
+    out.append(_simulate_payload())
     return out
+
+
+def _simulate_payload() -> dict:
+    """dvatool simulate on the rig config (combined creep, load transfer), a 0.05 s dwell."""
+    from dataclasses import replace
+
+    from dvatool.simulate.model import Dwell
+    from dvatool.simulate.report import SimulateReport
+    from dvatool.simulate.run import rig_setup, run_cases
+
+    setup = rig_setup(load_config(CONFIGS / "ltn_inrets_rig.toml"))
+    setup = replace(setup, excitation=Dwell(40.0, 234.0, 0.05))
+    return SimulateReport("rig", setup, run_cases(setup)).payload()
 
 
 def test_every_numeric_result_key_has_an_exponent_and_no_json_rule_is_stale():

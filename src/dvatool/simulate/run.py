@@ -32,7 +32,7 @@ from dvatool.simulate.model import (
     creep_function,
     rolling_radii,
 )
-from dvatool.wheelrail.creep import CombinedCreepLaw
+from dvatool.wheelrail.creep import CombinedCreepLaw, CreepLaw
 
 # --------------------------------------------------------------------------------------------
 # Config -> model
@@ -60,6 +60,7 @@ class RigSetup:
     lateral_force: float = 0.0  # F_y carried by lateral creep (combined creep) [N]
     load_transfer: float = 0.0  # dN = F_y h / (2 b0), + on the first contact [N]
     file: str = "<config>"  # for error messages
+    law: CreepLaw | None = None  # the longitudinal law (diagnostics: friction coefficient)
 
 
 def read_load_series(path: Path, file: str) -> LoadSeries:
@@ -185,6 +186,7 @@ def rig_setup(config: Config, file: str = "<config>") -> RigSetup:
         lateral_force=float(rig.lateral_force or 0.0),
         load_transfer=float(transfer),
         file=file,
+        law=law,
     )
 
 
