@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from dvatool.config import load_config
+from dvatool.config import load_config, parse_config
 from dvatool.simulate.model import SineSweep
 from dvatool.simulate.report import SimulateReport
 from dvatool.simulate.run import rig_setup, run_cases
@@ -28,8 +28,19 @@ PINNED = {
 }
 
 
+def longitudinal_only(raw: dict) -> dict:
+    """The rig config as before combined creep and load transfer: ``[creep] combined = false``,
+    no ``lateral_force_height``, ``half_gauge``, ``lateral_creep_coefficient``."""
+    raw["creep"]["combined"] = False
+    for key in ("lateral_force_height", "half_gauge", "lateral_creep_coefficient"):
+        raw["rig"].pop(key, None)
+    return raw
+
+
 def test_short_rig_sweep_is_unchanged():
-    setup = rig_setup(load_config(RIG), str(RIG))
+    """``[creep] combined = false`` without load transfer: the longitudinal model's results."""
+    raw = longitudinal_only(load_config(RIG).model_dump(exclude_none=True))
+    setup = rig_setup(parse_config(raw), str(RIG))
     setup = replace(setup, excitation=SineSweep(40.0, 220.0, 250.0, 1.0))
     summary = SimulateReport("", setup, run_cases(setup, "both")).summary()
     for key, value in PINNED.items():

@@ -80,3 +80,28 @@ def test_dwell_steady_state_matches_linear_receptance(
     )[0] * (-1j * amplitude)
     err = np.abs(sim_amp - lin) / np.abs(lin)
     assert np.all(err < 0.02), f"simulation {sim_amp} vs linear receptance {lin}: {err}"
+
+
+@pytest.mark.parametrize("with_absorbers", [True, False])
+def test_dwell_with_combined_creep_and_load_transfer_matches_linear(with_absorbers):
+    """The shipped rig (combined creep, lateral force 700 N, load transfer) at 0.5 N."""
+    setup = rig_setup(load_config(RIG), str(RIG))
+    assert setup.combined is not None and setup.load_transfer > 0.0
+    absorbers = setup.absorbers if with_absorbers else []
+    rig = assemble_rig(setup.model, absorbers, setup.contacts, speed=setup.speed)
+    sim = prepare(rig, setup.creep, combined=setup.combined, lateral_force=setup.lateral_force)
+    frequency, amplitude = 234.49, 0.5
+    hist = sim.run(Dwell(amplitude, frequency, 0.6), output_stride=2)
+    tail = hist.time > 0.45
+    t = hist.time[tail]
+    sim_amp = np.array([_fit(t, hist.wheel_velocity[tail, i], frequency) for i in range(2)])
+    lin = linear_velocity_response(
+        setup.model,
+        absorbers,
+        setup.contacts,
+        sim.point,
+        np.array([TWO_PI * frequency]),
+        speed=setup.speed,
+    )[0] * (-1j * amplitude)
+    err = np.abs(sim_amp - lin) / np.abs(lin)
+    assert np.all(err < 0.02), f"simulation {sim_amp} vs linear receptance {lin}: {err}"
