@@ -72,7 +72,8 @@ def test_npz_history(tmp_path):
     [
         ('shaker_station = "gear"', "rig.shaker_station"),
         ("lateral_offset = 0.001", "give only one of lateral_offset"),
-        ("wheel_loads = [30.0, 3125.0]", "rig.excitation.amplitude"),
+        ("wheel_loads = [3125.0, 250.0]", "rig.excitation.amplitude"),  # 250 - 214.7 N
+        ("wheel_loads = [3125.0, 200.0]", "lifts a wheel"),  # the load transfer
     ],
 )
 def test_bad_rig_input_exits_2(tmp_path, extra_rig, needle):
@@ -87,6 +88,25 @@ def test_bad_rig_input_exits_2(tmp_path, extra_rig, needle):
     assert needle in result.output
     assert "Traceback" not in result.output
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "needle"),
+    [
+        ("half_gauge = 0.1875", "", "rig.half_gauge: missing"),
+        ("combined = true", "", "rig.lateral_creep_coefficient: only used with"),
+        ("lateral_force = 700.0", "lateral_force = 2500.0", "exceeds the lateral adhesion"),
+    ],
+)
+def test_bad_transfer_and_combined_input_exits_2(tmp_path, old, new, needle):
+    text = RIG.read_text(encoding="utf-8")
+    assert old in text
+    path = tmp_path / "bad.toml"
+    path.write_text(text.replace(old, new), encoding="utf-8")
+    result = CliRunner().invoke(app, ["simulate", str(path), "--format", "json"])
+    assert result.exit_code == 2, result.output
+    assert needle in result.output
+    assert "Traceback" not in result.output
 
 
 def test_missing_rig_table(tmp_path):
