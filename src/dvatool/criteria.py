@@ -122,7 +122,7 @@ def criteria_problems(config: Config) -> list[Problem]:
 # Registries and evaluation
 # --------------------------------------------------------------------------------------------
 
-Figures = Mapping[str, float]
+Figures = Mapping[str, float | str]  # a str: why the figure has no value
 Status = Literal["pass", "fail", "not_evaluated"]
 
 
@@ -165,12 +165,16 @@ def figures_of(analysis: str, result: Any) -> dict[str, float]:
 
 def merge_figures(into: dict[str, float], new: Mapping[str, float]) -> None:
     """Add ``new`` figures; a figure two analyses compute keeps the value on the safe side of
-    its criterion (the lower of two worst cases, the larger of two radii)."""
+    its criterion (the lower of two worst cases, the larger of two radii). A figure may be a
+    string: the reason why the analysis that computes it could not give a value."""
     senses = {c.figure: c.sense for c in CRITERIA.values()}
     for name, value in new.items():
-        if name in into:
+        old = into.get(name)
+        if isinstance(value, str) and old is not None:
+            continue  # a reason why it was not evaluated never replaces a value
+        if old is not None and not isinstance(old, str):
             sense = senses.get(name.split("[")[0], "min")
-            value = min(into[name], value) if sense == "min" else max(into[name], value)
+            value = min(old, value) if sense == "min" else max(old, value)
         into[name] = value
 
 
@@ -206,6 +210,7 @@ class Verdict:
     unit: str
     per: str = ""
     computed_by: str = ""
+    reason: str = ""  # why a computed figure has no value (status not_evaluated)
 
     @property
     def name(self) -> str:
@@ -229,6 +234,8 @@ class Verdict:
 
     def message(self) -> str:
         """One line: the verdict, the figure, the limit and by how much."""
+        if self.status == "not_evaluated" and self.reason:
+            return f"{self.name}: not evaluated: {self.reason}"
         if self.status == "not_evaluated":
             return (
                 f"{self.name}: not evaluated: the figure {self.figure} was not computed "
@@ -258,11 +265,15 @@ class Verdict:
             "value": self.value,
             "margin": self.margin,
             "status": self.status,
+            **({"reason": self.reason} if self.reason else {}),
         }
 
 
 def _judge(criterion: Criterion, figure: str, limit: float, figures: Figures) -> Verdict:
     value = figures.get(figure)
+    reason = ""
+    if isinstance(value, str):  # the analysis ran but gives no value, for this reason
+        reason, value = value, None
     if value is None:
         status: Status = "not_evaluated"
     elif not math.isfinite(value):
@@ -281,6 +292,7 @@ def _judge(criterion: Criterion, figure: str, limit: float, figures: Figures) ->
         unit=criterion.unit,
         per=criterion.per,
         computed_by=criterion.computed_by,
+        reason=reason,
     )
 
 

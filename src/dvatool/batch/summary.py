@@ -27,8 +27,11 @@ FLOAT_DIGITS = 10
 CRITERION_STATUSES = ("pass", "fail", "not_evaluated")
 
 
-def rounded(value: float) -> float:
-    """``value`` to :data:`FLOAT_DIGITS` significant digits (the records' figures)."""
+def rounded(value: float | str) -> float | str:
+    """``value`` to :data:`FLOAT_DIGITS` significant digits (the records' figures; a str, the
+    reason why a figure has no value, unchanged)."""
+    if isinstance(value, str):
+        return value
     return float(f"{value:.{FLOAT_DIGITS}g}") if math.isfinite(value) else value
 
 

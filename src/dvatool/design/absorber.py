@@ -1,7 +1,8 @@
 """Torsional dynamic vibration absorbers: equal-peak design and evaluation on the model.
 
 Equal-peak (Den Hartog) tuning is seed Eqs. 1-2; the attenuation is physics.md §2's definition
-(band maxima of the rolling-direction receptance at the response station, all absorbers on).
+(resonance peaks of the rolling-direction receptance at each response station, all absorbers
+on; the band maxima beside them).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from dvatool.model.peaks import band_edges, find_peak, smallest_damping_ratio
+from dvatool.model.peaks import BandPeaks, band_edges, band_peaks, smallest_damping_ratio
 from dvatool.model.receptance import Spring, rolling_receptance
 from dvatool.model.wheelset import TWO_PI, TorsionModel
 
@@ -68,9 +69,9 @@ class Robustness:
     (seed §3.5), the equal-peak start's worst case beside it. [-], [dB]"""
 
     frequency_scatter: float  # delta [-]
-    attenuation_nominal_db: float
-    attenuation_worst_db: float
-    attenuation_worst_equal_peak_db: float
+    attenuation_nominal_db: float | None  # None: an undamped host (no finite peak without)
+    attenuation_worst_db: float | None
+    attenuation_worst_equal_peak_db: float | None
 
 
 @dataclass(frozen=True)
@@ -88,8 +89,8 @@ class MaterialComparison:
 
     loss_factor_given: float
     loss_factor_needed: float
-    attenuation_unconstrained_db: float
-    attenuation_lost_db: float
+    attenuation_unconstrained_db: float | None  # None: an undamped host
+    attenuation_lost_db: float | None
 
 
 @dataclass(frozen=True)
@@ -100,16 +101,19 @@ class Optimisation:
     Attributes
     ----------
     criterion : "peak" (h-infinity, loss-factor) or "h2".
-    objective : the minimised measure, worst over the host scatter: the band maximum of |R|
-        [m/N] for a peak, ``int |R|^2 d omega`` [(m/N)^2 rad/s] for H2.
+    objective : the minimised measure, worst over the host scatter and the response stations:
+        the resonance peak of |R| (physics.md §2) [m/N] for a peak, ``int |R|^2 d omega``
+        [(m/N)^2 rad/s] for H2.
     objective_db, objective_equal_peak_db : the criterion in dB re the wheelset without
-        absorbers, optimised and at the equal-peak start. [dB]
+        absorbers (re 1 m/N for an undamped targeted mode), optimised and at the equal-peak
+        start. [dB]
     converged : the search reached a minimum inside its bounds.
     evaluations : objective evaluations spent (one-by-one pass and joint polish).
     joint : the absorbers were polished together.
     convergence_message : why the search did not converge ("" when it did).
     attenuation_db, attenuation_equal_peak_db : physics.md §2's attenuation of the absorber's
-        mode, all absorbers installed, optimised and at the start. [dB]
+        mode (worst response station), all absorbers installed, optimised and at the start;
+        None for an undamped host. [dB]
     robust : the worst case under host frequency scatter (robust goals only).
     damping_model : the material spring's model ("loss-factor" goals only).
     comparison : against the unconstrained optimum ("loss-factor" goals, when compared).
@@ -122,16 +126,18 @@ class Optimisation:
     converged: bool
     evaluations: int
     joint: bool
-    attenuation_db: float
-    attenuation_equal_peak_db: float
+    attenuation_db: float | None
+    attenuation_equal_peak_db: float | None
     convergence_message: str = ""
     robust: Robustness | None = None
     damping_model: str | None = None
     comparison: MaterialComparison | None = None
 
     @property
-    def attenuation_gain_db(self) -> float:
-        """Attenuation gained over the equal-peak start. [dB]"""
+    def attenuation_gain_db(self) -> float | None:
+        """Attenuation gained over the equal-peak start (None for an undamped host). [dB]"""
+        if self.attenuation_db is None or self.attenuation_equal_peak_db is None:
+            return None
         return self.attenuation_db - self.attenuation_equal_peak_db
 
     def record(self) -> dict[str, Any]:
@@ -236,9 +242,20 @@ def rolling_receptance_with(
     )
 
 
+UNDAMPED_HOST = "the host is undamped: its peak is unbounded"
+
+
 @dataclass(frozen=True)
 class ModeAttenuation:
-    """Band peaks of |R| without and with absorbers for one torsional mode (SI, Hz)."""
+    """Peaks of |R| without and with absorbers for one torsional mode at one response station
+    (SI, Hz; physics.md §2).
+
+    ``peak_without``/``peak_with`` are the resonance peaks: the highest local maximum of |R|
+    inside the mode's band (a band edge only when there is none, ``*_at_edge``); the
+    ``band_max_*`` fields are the band maxima, edges included. An undamped targeted mode has no
+    finite peak without absorbers: ``peak_without`` is inf at its natural frequency and the
+    attenuations are None, with the reason in ``note``.
+    """
 
     mode: int
     frequency_hz: float
@@ -248,11 +265,34 @@ class ModeAttenuation:
     peak_frequency_without_hz: float
     peak_with: float
     peak_frequency_with_hz: float
+    station: str = ""
+    band_max_without: float = float("nan")
+    band_max_frequency_without_hz: float = float("nan")
+    band_max_with: float = float("nan")
+    band_max_frequency_with_hz: float = float("nan")
+    peak_without_at_edge: bool = False
+    peak_with_at_edge: bool = False
 
     @property
-    def attenuation_db(self) -> float:
-        """20 log10(peak without / peak with). [dB]"""
+    def note(self) -> str:
+        """Why the attenuation is not given ("" when it is)."""
+        return UNDAMPED_HOST if not np.isfinite(self.peak_without) else ""
+
+    @property
+    def attenuation_db(self) -> float | None:
+        """20 log10(resonance peak without / with), seed Table 1's meaning; None for an
+        undamped host. [dB]"""
+        if self.note:
+            return None
         return float(20.0 * np.log10(self.peak_without / self.peak_with))
+
+    @property
+    def band_max_attenuation_db(self) -> float | None:
+        """20 log10(band maximum without / with), edges included; None for an undamped host.
+        [dB]"""
+        if self.note:
+            return None
+        return float(20.0 * np.log10(self.band_max_without / self.band_max_with))
 
 
 def mode_attenuation(
@@ -263,30 +303,79 @@ def mode_attenuation(
     *,
     springs: Sequence[Spring | None] | None = None,
 ) -> ModeAttenuation:
-    """Attenuation of one mode by all ``absorbers`` together (physics.md §2).
+    """Attenuation of one mode at one response station by all ``absorbers`` together
+    (physics.md §2): resonance peaks and band maxima, without and with absorbers.
 
     ``springs`` as in :func:`rolling_receptance_with`; an absorber with a spring should carry
-    its stiffness and damping at its tuning (they set the peak finder's grid).
+    its stiffness and damping at its tuning (they set the peak finder's grid). An undamped
+    targeted mode is not searched without absorbers (its peak is unbounded).
     """
     lo, hi = band_edges(model, mode_number)
+    k = model.mode_position(mode_number)
     zmin = smallest_damping_ratio(model, [a.equivalent_damping_ratio for a in absorbers])
-    w0, p0 = find_peak(
-        lambda w: np.abs(rolling_receptance_with(model, w, station, ())), lo, hi, min_damping=zmin
-    )
-    w1, p1 = find_peak(
+    with_abs = band_peaks(
         lambda w: np.abs(rolling_receptance_with(model, w, station, absorbers, springs=springs)),
         lo,
         hi,
         min_damping=zmin,
     )
-    k = model.mode_position(mode_number)
+    if model.damping_ratios[k] > 0.0:
+        without = band_peaks(
+            lambda w: np.abs(rolling_receptance_with(model, w, station, ())),
+            lo,
+            hi,
+            min_damping=zmin,
+        )
+    else:
+        wk = float(model.omega[k])
+        without = BandPeaks(wk, float("inf"), wk, float("inf"), False)
     return ModeAttenuation(
         mode=mode_number,
         frequency_hz=float(model.frequencies_hz[k]),
         damping_ratio=float(model.damping_ratios[k]),
         band_hz=(lo / TWO_PI, hi / TWO_PI),
-        peak_without=p0,
-        peak_frequency_without_hz=w0 / TWO_PI,
-        peak_with=p1,
-        peak_frequency_with_hz=w1 / TWO_PI,
+        peak_without=without.resonance_value,
+        peak_frequency_without_hz=without.resonance_omega / TWO_PI,
+        peak_with=with_abs.resonance_value,
+        peak_frequency_with_hz=with_abs.resonance_omega / TWO_PI,
+        station=station,
+        band_max_without=without.band_value,
+        band_max_frequency_without_hz=without.band_omega / TWO_PI,
+        band_max_with=with_abs.band_value,
+        band_max_frequency_with_hz=with_abs.band_omega / TWO_PI,
+        peak_without_at_edge=without.resonance_at_edge,
+        peak_with_at_edge=with_abs.resonance_at_edge,
+    )
+
+
+def worst_station(per_station: Sequence[ModeAttenuation]) -> ModeAttenuation:
+    """The station's figures with the smallest attenuation (the first of equal ones; an
+    attenuation that is not given, None, counts as the worst)."""
+
+    def key(m: ModeAttenuation) -> float:
+        a = m.attenuation_db
+        return -np.inf if a is None else a
+
+    return min(per_station, key=key)
+
+
+def stations_of(station: str | Sequence[str]) -> list[str]:
+    """A response station or a list of them, as a list."""
+    return [station] if isinstance(station, str) else list(station)
+
+
+def worst_attenuation(
+    model: TorsionModel,
+    absorbers: Sequence[Absorber],
+    mode_number: int,
+    stations: str | Sequence[str],
+    *,
+    springs: Sequence[Spring | None] | None = None,
+) -> ModeAttenuation:
+    """:func:`mode_attenuation` at each response station, the worst of them."""
+    return worst_station(
+        [
+            mode_attenuation(model, absorbers, mode_number, s, springs=springs)
+            for s in stations_of(stations)
+        ]
     )

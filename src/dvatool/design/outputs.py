@@ -47,9 +47,15 @@ def modes_outputs(
     return report_files(ModesReport(model, count=max(count, 0)), "modes")
 
 
-def design_figures(result: DesignResult) -> dict[str, float]:
-    """Figures of ``dvatool design`` (a ``DesignResult``): ``attenuation_db[mode]`` [dB]."""
-    return {figure_name("attenuation_db", m.mode): float(m.attenuation_db) for m in result.modes}
+def design_figures(result: DesignResult) -> dict[str, float | str]:
+    """Figures of ``dvatool design`` (a ``DesignResult``): ``attenuation_db[mode]`` [dB], the
+    worst response station's; the reason instead where it is not given (an undamped mode)."""
+    return {
+        figure_name("attenuation_db", m.mode): m.note
+        if m.attenuation_db is None
+        else float(m.attenuation_db)
+        for m in result.modes
+    }
 
 
 register_figures("design", design_figures)

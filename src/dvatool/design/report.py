@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from dvatool.design.absorber import Absorber
+from dvatool.design.absorber import Absorber, ModeAttenuation
 from dvatool.design.run import DesignResult
 from dvatool.io.render import Column, Table
 from dvatool.model.wheelset import TorsionModel
@@ -142,7 +142,35 @@ MODE_COLUMNS = [
     Column("peak_with", "peak with [m/N]", ".5g"),
     Column("peak_frequency_with_hz", "f peak with [Hz]", ".6g"),
     Column("attenuation_db", "attenuation [dB]", ".2f"),
+    Column("band_max_attenuation_db", "band max [dB]", ".2f"),
 ]
+STATION_COLUMN = Column("station", "station", "s")
+
+
+def mode_record(m: ModeAttenuation) -> dict[str, Any]:
+    """The JSON/table record of one mode at one response station (SI, Hz, dB): resonance
+    peaks, their attenuation, the band maxima and theirs (physics.md §2)."""
+    rec: dict[str, Any] = {
+        "index": m.mode,
+        "station": m.station,
+        "frequency_hz": m.frequency_hz,
+        "damping_ratio": m.damping_ratio,
+        "band_hz": list(m.band_hz),
+        "peak_without": m.peak_without,  # inf (JSON null) for an undamped mode
+        "peak_frequency_without_hz": m.peak_frequency_without_hz,
+        "peak_with": m.peak_with,
+        "peak_frequency_with_hz": m.peak_frequency_with_hz,
+        "peak_with_at_edge": m.peak_with_at_edge,
+        "attenuation_db": m.attenuation_db,
+        "band_max_without": m.band_max_without,
+        "band_max_frequency_without_hz": m.band_max_frequency_without_hz,
+        "band_max_with": m.band_max_with,
+        "band_max_frequency_with_hz": m.band_max_frequency_with_hz,
+        "band_max_attenuation_db": m.band_max_attenuation_db,
+    }
+    if m.note:
+        rec["attenuation_note"] = m.note
+    return rec
 
 
 def absorber_record(model: TorsionModel, a: Absorber) -> dict[str, Any]:
@@ -179,29 +207,72 @@ class DesignReport:
         return [absorber_record(self.result.model, a) for a in self.result.absorbers]
 
     def mode_records(self) -> list[dict[str, Any]]:
+        """Per targeted mode, the worst response station's figures."""
+        return [mode_record(m) for m in self.result.modes]
+
+    def station_records(self) -> list[dict[str, Any]]:
+        """Every response station's figures, per station."""
         return [
-            {
-                "index": m.mode,
-                "frequency_hz": m.frequency_hz,
-                "damping_ratio": m.damping_ratio,
-                "band_hz": list(m.band_hz),
-                "peak_without": m.peak_without,
-                "peak_frequency_without_hz": m.peak_frequency_without_hz,
-                "peak_with": m.peak_with,
-                "peak_frequency_with_hz": m.peak_frequency_with_hz,
-                "attenuation_db": m.attenuation_db,
-            }
-            for m in self.result.modes
+            {"station": s, "modes": [mode_record(m) for m in self.result.by_station[s]]}
+            for s in self.result.response_stations
+            if s in self.result.by_station
         ]
 
     def payload(self) -> dict[str, Any]:
         return {
             "name": self.result.name,
             "response_station": self.result.station,
+            "response_stations": list(self.result.response_stations),
             "rolling_radius": self.result.model.rolling_radius,
             "modes": self.mode_records(),
+            "stations": self.station_records(),
             "absorbers": self.absorber_records(),
         }
+
+    def mode_tables(self) -> list[Table]:
+        """The attenuation table (worst station per mode) and, for several response stations,
+        every station's figures."""
+        stations = self.result.response_stations
+        notes = [
+            "peak: the resonance peak, the highest local maximum of |R| inside the mode's band "
+            "(a band edge only when there is none); band max: the attenuation of the band "
+            "maxima, edges included (physics.md §2)."
+        ]
+        notes += sorted(
+            {f"mode {m.mode}: attenuation not given: {m.note}" for m in self.result.modes if m.note}
+        )
+        notes += [
+            f"mode {m.mode}: the peak with absorbers is a band edge (no resonance inside the band)"
+            for m in self.result.modes
+            if m.peak_with_at_edge
+        ]
+        if len(stations) == 1:
+            return [
+                Table(
+                    f"Attenuation at {stations[0]} (rolling-direction receptance, resonance peaks)",
+                    MODE_COLUMNS,
+                    self.mode_records(),
+                    name="modes",
+                    notes=notes,
+                )
+            ]
+        every = [rec for group in self.station_records() for rec in group["modes"]]
+        return [
+            Table(
+                f"Attenuation, worst of {', '.join(stations)} (rolling-direction receptance, "
+                "resonance peaks)",
+                [MODE_COLUMNS[0], STATION_COLUMN, *MODE_COLUMNS[1:]],
+                self.mode_records(),
+                name="modes",
+                notes=notes,
+            ),
+            Table(
+                "Attenuation at each response station",
+                [STATION_COLUMN, *MODE_COLUMNS],
+                every,
+                name="stations",
+            ),
+        ]
 
     def optimisation_tables(self) -> list[Table]:
         """Per optimised absorber: criterion value, dB gained over equal peak; loss factor
@@ -215,8 +286,9 @@ class DesignReport:
         if not rows:
             return []
         notes = [
-            "objective: the minimised criterion in dB re the wheelset without absorbers (band "
-            "peak for h-infinity and loss-factor, band H2 for h2; worst host if robust). "
+            "objective: the minimised criterion in dB re the wheelset without absorbers (resonance "
+            "peak for h-infinity and loss-factor, band H2 for h2; worst response station, worst "
+            "host if robust; re 1 m/N for an undamped mode). "
             "EP / opt: attenuation of the absorber's mode (physics.md §2) with the equal-peak "
             "designs / the optimised ones, all absorbers installed."
         ]
@@ -257,12 +329,7 @@ class DesignReport:
         return [
             Table("Absorbers", ABSORBER_COLUMNS, self.absorber_records(), name="absorbers"),
             *self.optimisation_tables(),
-            Table(
-                f"Attenuation at {self.result.station} (rolling-direction receptance, band peaks)",
-                MODE_COLUMNS,
-                self.mode_records(),
-                name="modes",
-            ),
+            *self.mode_tables(),
         ]
 
     def receptance_table(self, points: int = 2000) -> Table:

@@ -8,6 +8,7 @@ turns the model-dependent checks (a mode that does not exist, an absorber at a n
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -19,6 +20,8 @@ from dvatool.design.absorber import (
     equal_peak_design,
     mode_attenuation,
     rolling_receptance_with,
+    stations_of,
+    worst_station,
 )
 from dvatool.design.optimise import Goal, optimise_absorbers
 from dvatool.design.schema import OPTIMISING_METHODS
@@ -68,9 +71,18 @@ def build_model(config: Config) -> TorsionModel:
     )
 
 
-def response_station(config: Config) -> str:
+def response_stations(config: Config) -> list[str]:
     """Where receptances and attenuations are evaluated (default: the first wheel)."""
-    return config.wheelset.response_station or default_response_station(config_stations(config))
+    given = config.wheelset.response_station
+    if given is None:
+        return [default_response_station(config_stations(config))]
+    return [given] if isinstance(given, str) else list(given)
+
+
+def response_station(config: Config) -> str:
+    """The first response station (:func:`response_stations`): the one features with a single
+    response point (ring, sensitivity, corrugation) use."""
+    return response_stations(config)[0]
 
 
 def _largest_amplitude_station(model: TorsionModel, mode: int) -> str:
@@ -121,15 +133,6 @@ def design_absorbers(
                 f"(amplitude {ratio:.2f} of the largest): the absorber must be "
                 f'{1 / ratio**2:.0f} times heavier than at "{best}"'
             )
-        if model.damping_ratios[k] == 0.0:
-            problems.append(
-                Problem(
-                    f"{where}.mode",
-                    f"mode {spec.mode} has zero damping, so its peak without absorber is "
-                    "unbounded and the attenuation undefined; give it a damping ratio > 0",
-                )
-            )
-            continue
         m_eff = model.effective_inertia(spec.mode, spec.station)
         name = spec.name or f"A{i + 1}"
         if spec.method == "den-hartog" or spec.method in OPTIMISING_METHODS:
@@ -188,7 +191,7 @@ def optimise(
     that does not converge adds a warning (and ``converged: false`` in the absorber's record).
     """
     designs = optimise_absorbers(
-        model, absorbers, response_station(config), goals, joint=config.design.joint
+        model, absorbers, response_stations(config), goals, joint=config.design.joint
     )
     for i, a in enumerate(designs):
         done = a.optimisation
@@ -203,7 +206,12 @@ def optimise(
 
 @dataclass(frozen=True)
 class DesignResult:
-    """A designed wheelset: model, absorbers and the attenuation of each targeted mode."""
+    """A designed wheelset: model, absorbers and the attenuation of each targeted mode.
+
+    ``modes`` holds, per targeted mode, the figures of the worst response station (the
+    smallest attenuation); ``by_station`` every station's, in ``stations`` order. ``station`` is
+    the first response station (the one the single-station features use).
+    """
 
     name: str
     model: TorsionModel
@@ -211,15 +219,30 @@ class DesignResult:
     absorbers: list[Absorber]
     modes: list[ModeAttenuation]
     warnings: list[str] = field(default_factory=list)
+    stations: tuple[str, ...] = ()
+    by_station: dict[str, list[ModeAttenuation]] = field(default_factory=dict)
 
-    def receptance(self, frequency_hz: np.ndarray, *, with_absorbers: bool = True) -> np.ndarray:
-        """Rolling-direction receptance at the response station. [m/N]"""
+    @property
+    def response_stations(self) -> tuple[str, ...]:
+        """Every response station (just ``station`` when built with one)."""
+        return self.stations or (self.station,)
+
+    def receptance(
+        self,
+        frequency_hz: np.ndarray,
+        *,
+        with_absorbers: bool = True,
+        station: str | None = None,
+    ) -> np.ndarray:
+        """Rolling-direction receptance at ``station`` (default: the first response station).
+        [m/N]"""
         omega = TWO_PI * np.asarray(frequency_hz, dtype=float)
         absorbers = self.absorbers if with_absorbers else []
-        return rolling_receptance_with(self.model, omega, self.station, absorbers)
+        return rolling_receptance_with(self.model, omega, station or self.station, absorbers)
 
     def frequency_grid_hz(self, points: int = 2000) -> np.ndarray:
-        """Log grid covering every targeted band (or the first torsion's). [Hz]"""
+        """Log grid covering every targeted band (or the first torsion's), with every peak
+        used. [Hz]"""
         targets = [m.frequency_hz for m in self.modes] or [
             f
             for f, n in zip(self.model.frequencies_hz, self.model.mode_numbers, strict=True)
@@ -227,18 +250,35 @@ class DesignResult:
         ]
         lo, hi = 0.4 * min(targets), 2.5 * max(targets)
         grid = np.geomspace(lo, hi, points)
-        peaks = [m.peak_frequency_without_hz for m in self.modes]
-        peaks += [m.peak_frequency_with_hz for m in self.modes]
+        every = [m for ms in self.by_station.values() for m in ms] or self.modes
+        peaks = [m.peak_frequency_without_hz for m in every]
+        peaks += [m.peak_frequency_with_hz for m in every]
+        peaks += [m.band_max_frequency_with_hz for m in every]
+        peaks = [f for f in peaks if np.isfinite(f)]
         return np.unique(np.concatenate([grid, peaks]))
 
 
 def evaluate(
-    model: TorsionModel, absorbers: list[Absorber], station: str, name: str = ""
+    model: TorsionModel,
+    absorbers: list[Absorber],
+    station: str | Sequence[str],
+    name: str = "",
 ) -> DesignResult:
-    """Attenuation of every mode targeted by an absorber, all absorbers installed."""
+    """Attenuation of every mode targeted by an absorber at every response station, all
+    absorbers installed; per mode the worst station's figures in ``modes``."""
+    stations = stations_of(station)
     targeted = sorted({a.mode for a in absorbers})
-    modes = [mode_attenuation(model, absorbers, m, station) for m in targeted]
-    return DesignResult(name=name, model=model, station=station, absorbers=absorbers, modes=modes)
+    by_station = {s: [mode_attenuation(model, absorbers, m, s) for m in targeted] for s in stations}
+    modes = [worst_station([by_station[s][i] for s in stations]) for i in range(len(targeted))]
+    return DesignResult(
+        name=name,
+        model=model,
+        station=stations[0],
+        absorbers=absorbers,
+        modes=modes,
+        stations=tuple(stations),
+        by_station=by_station,
+    )
 
 
 def close_mode_warnings(model: TorsionModel, targeted: list[int]) -> list[str]:
@@ -270,7 +310,8 @@ def numerical_problem(exc: BaseException) -> str:
 
 def _check_finite(modes: list[ModeAttenuation]) -> None:
     for m in modes:
-        peaks = (m.peak_without, m.peak_with)
+        # an undamped mode's peak without absorbers is unbounded by definition (m.note)
+        peaks = (m.peak_with,) if m.note else (m.peak_without, m.peak_with)
         if not all(np.isfinite(p) and p > 0.0 for p in peaks):
             raise FloatingPointError(
                 f"mode {m.mode}: the receptance peak is {m.peak_without:.3g} m/N without and "
@@ -287,8 +328,9 @@ def run_design(config: Config, file: str = "<config>") -> DesignResult:
     """
     model = build_model(config)
     absorbers, warnings = design_absorbers(config, model, file)
-    result = evaluate(model, absorbers, response_station(config), config.name or "")
-    _check_finite(result.modes)
+    result = evaluate(model, absorbers, response_stations(config), config.name or "")
+    for per_station in result.by_station.values():
+        _check_finite(per_station)
     warnings += close_mode_warnings(model, [m.mode for m in result.modes])
     if not absorbers:
         warnings.append("no [[absorbers]]: nothing to design or evaluate")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -97,6 +98,69 @@ def golden_section_max(
     return x, np.maximum(fc, fd)
 
 
+@dataclass(frozen=True)
+class BandPeaks:
+    """The two peak measures of |R| on one band (physics.md §2).
+
+    Attributes
+    ----------
+    band_omega, band_value : the band maximum, edges included. [rad/s], units of |R|
+    resonance_omega, resonance_value : the resonance peak, the highest local maximum strictly
+        inside the band; a band edge only when |R| has no interior maximum there. [rad/s]
+    resonance_at_edge : the resonance peak is a band edge (no interior maximum).
+    """
+
+    band_omega: float
+    band_value: float
+    resonance_omega: float
+    resonance_value: float
+    resonance_at_edge: bool
+
+
+def band_peaks(
+    magnitude: Callable[[np.ndarray], np.ndarray],
+    lo: float,
+    hi: float,
+    *,
+    min_damping: float = 0.005,
+    refine_within_db: float = 2.0,
+) -> BandPeaks:
+    """Band maximum and resonance peak of ``magnitude`` on [lo, hi] (physics.md §2).
+
+    A logarithmic grid, spaced by the smallest damping ratio present, brackets every local
+    maximum; each interior grid maximum within ``refine_within_db`` of the largest one is refined
+    by golden-section search on log(omega) to a relative frequency tolerance of 1e-11, far inside
+    0.01 dB. The resonance peak is the largest refined interior maximum (a band edge only when
+    there is none); the band maximum is the larger of it and the edges.
+
+    Parameters
+    ----------
+    magnitude : vectorised ``omega [rad/s] -> |R| (>= 0)``.
+    lo, hi : band. [rad/s]
+    min_damping : smallest damping ratio of the modes and absorbers in the band. [-]
+    refine_within_db : interior maxima refined, relative to the largest on the grid. [dB]
+    """
+    x = np.linspace(np.log(lo), np.log(hi), grid_points(lo, hi, min_damping))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v = np.asarray(magnitude(np.exp(x)), dtype=float)
+    if not np.all(np.isfinite(v)):
+        raise FloatingPointError("receptance is not finite inside the band")
+    edge = 0 if v[0] >= v[-1] else v.size - 1
+    edge_x, edge_v = float(x[edge]), float(v[edge])
+    interior = np.flatnonzero((v[1:-1] > v[:-2]) & (v[1:-1] >= v[2:])) + 1
+    if interior.size == 0:
+        return BandPeaks(np.exp(edge_x), edge_v, np.exp(edge_x), edge_v, True)
+    keep = interior[v[interior] >= v[interior].max() * 10 ** (-refine_within_db / 20)]
+    xs, vs = golden_section_max(magnitude, x[keep - 1], x[keep + 1])
+    # golden section returns the better of its last two points: never below the grid value
+    vs = np.maximum(vs, v[keep])
+    xs = np.where(vs > v[keep], xs, x[keep])
+    i = int(np.argmax(vs))
+    res_x, res_v = float(xs[i]), float(vs[i])
+    band_x, band_v = (res_x, res_v) if res_v >= edge_v else (edge_x, edge_v)
+    return BandPeaks(float(np.exp(band_x)), band_v, float(np.exp(res_x)), res_v, False)
+
+
 def find_peak(
     magnitude: Callable[[np.ndarray], np.ndarray],
     lo: float,
@@ -105,34 +169,24 @@ def find_peak(
     min_damping: float = 0.005,
     refine_within_db: float = 2.0,
 ) -> tuple[float, float]:
-    """Largest value of ``magnitude`` on [lo, hi], located by a grid plus local refinement.
-
-    A logarithmic grid, spaced by the smallest damping ratio present, brackets every local
-    maximum; each maximum within ``refine_within_db`` of the largest is refined by golden-section
-    search on log(omega) to a relative frequency tolerance of 1e-11, far inside 0.01 dB.
-
-    Parameters
-    ----------
-    magnitude : vectorised ``omega [rad/s] -> |R| (>= 0)``.
-    lo, hi : band. [rad/s]
-    min_damping : smallest damping ratio of the modes and absorbers in the band. [-]
+    """Largest value of ``magnitude`` on [lo, hi], edges included (:func:`band_peaks`).
 
     Returns
     -------
     omega_peak [rad/s], peak magnitude (units of ``magnitude``).
     """
-    x = np.linspace(np.log(lo), np.log(hi), grid_points(lo, hi, min_damping))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        v = np.asarray(magnitude(np.exp(x)), dtype=float)
-    if not np.all(np.isfinite(v)):
-        raise FloatingPointError("receptance is not finite inside the band")
-    best = int(np.argmax(v))
-    best_x, best_v = float(x[best]), float(v[best])
-    interior = np.flatnonzero((v[1:-1] >= v[:-2]) & (v[1:-1] >= v[2:])) + 1
-    keep = interior[v[interior] >= best_v * 10 ** (-refine_within_db / 20)]
-    if keep.size:
-        xs, vs = golden_section_max(magnitude, x[keep - 1], x[keep + 1])
-        i = int(np.argmax(vs))
-        if vs[i] > best_v:
-            best_x, best_v = float(xs[i]), float(vs[i])
-    return float(np.exp(best_x)), best_v
+    p = band_peaks(magnitude, lo, hi, min_damping=min_damping, refine_within_db=refine_within_db)
+    return p.band_omega, p.band_value
+
+
+def find_resonance_peak(
+    magnitude: Callable[[np.ndarray], np.ndarray],
+    lo: float,
+    hi: float,
+    *,
+    min_damping: float = 0.005,
+) -> tuple[float, float]:
+    """The resonance peak of ``magnitude`` on [lo, hi] (:func:`band_peaks`): the highest
+    interior local maximum, a band edge only when there is none. [rad/s], units of |R|"""
+    p = band_peaks(magnitude, lo, hi, min_damping=min_damping)
+    return p.resonance_omega, p.resonance_value

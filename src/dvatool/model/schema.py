@@ -7,7 +7,10 @@ by ``[[wheelset.shafts]]``, solved by finite elements); docs/input-format.md doc
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Annotated, Any
+
+from pydantic import BeforeValidator
+from pydantic_core import PydanticCustomError
 
 from dvatool.io.fields import (
     DampingRatio,
@@ -51,9 +54,40 @@ class DampingSpec(Section):
     ratios: list[DampingRatio] = []  # per torsional mode, from mode 1
 
 
+def as_station_list(value: Any) -> list[str]:
+    """A station name or a non-empty list of them (``"wheel_left"`` or ``["wheel_left",
+    "wheel_right"]``), as a list."""
+    if isinstance(value, str):
+        return [value]
+    if not isinstance(value, list):
+        raise PydanticCustomError(
+            "dva_stations",
+            'expected a station name or a list of them, e.g. ["wheel_left", "wheel_right"] '
+            "(got {value})",
+            {"value": show_value(value)},
+        )
+    if not value:
+        raise PydanticCustomError(
+            "dva_stations",
+            'an empty list: give at least one station, e.g. ["wheel_left", "wheel_right"]',
+            {},
+        )
+    bad = [show_value(v) for v in value if not isinstance(v, str)]
+    if bad:
+        raise PydanticCustomError(
+            "dva_stations",
+            "expected station names (strings) (got {value})",
+            {"value": ", ".join(bad)},
+        )
+    return list(value)
+
+
+StationList = Annotated[list[str], BeforeValidator(as_station_list)]
+
+
 class WheelsetSpec(Section):
     rolling_radius: Positive  # m
-    response_station: Text | None = None
+    response_station: StationList | None = None  # one station or a list: each is evaluated
     modes: list[ModeSpec] | None = None
     stations: list[StationSpec] | None = None
     shafts: list[ShaftSpec] | None = None
@@ -118,15 +152,21 @@ def wheelset_problems(ws: WheelsetSpec, stations: list[str]) -> list[Problem]:
             out.append(Problem("wheelset.shafts", "only with [[wheelset.stations]] (a shaft line)"))
     else:
         out += shaft_line_problems(ws)
-    if ws.response_station is not None and ws.response_station not in stations:
-        out.append(
-            Problem(
-                "wheelset.response_station",
-                f'unknown station "{ws.response_station}"'
-                f"{did_you_mean(ws.response_station, stations)}; "
-                f"stations are {', '.join(stations)}",
+    given = ws.response_station or []
+    seen: set[str] = set()
+    for i, name in enumerate(given):
+        where = "wheelset.response_station" + (f"[{i}]" if len(given) > 1 else "")
+        if name not in stations:
+            out.append(
+                Problem(
+                    where,
+                    f'unknown station "{name}"{did_you_mean(name, stations)}; '
+                    f"stations are {', '.join(stations)}",
+                )
             )
-        )
+        elif name in seen:
+            out.append(Problem(where, f'"{name}" is listed twice'))
+        seen.add(name)
     return out
 
 

@@ -9,9 +9,10 @@ relative to the wheelset without absorbers, so that several modes and hosts add 
 scale):
 
 ``"h-infinity"``
-    the largest value of |R| in the band, edges included (the attenuation's definition), plus
-    ``TIE_BREAK`` (0.1) times the largest resonance peak inside the band, which keeps the
-    design well defined when a band edge (the skirt of a neighbouring mode) sets the maximum;
+    the resonance peak of |R| in the band (the attenuation's definition: the highest local
+    maximum inside the band, a band edge only when there is none), so that the absorber is
+    not spent on a band edge on the skirt of a neighbouring mode; worst over the response
+    stations;
 ``"h2"``
     the integral of |R|^2 over the band, ``int |R|^2 d omega``;
 ``"loss-factor"``
@@ -47,7 +48,7 @@ from dvatool.design.optimise.material import (
     material_comparison,
     material_design,
 )
-from dvatool.design.optimise.problem import TIE_BREAK, scaled_model, scatter_scales
+from dvatool.design.optimise.problem import scaled_model, scatter_scales
 from dvatool.design.optimise.search import (
     Goal,
     Method,
@@ -57,7 +58,6 @@ from dvatool.design.optimise.search import (
 )
 
 __all__ = [
-    "TIE_BREAK",
     "Goal",
     "Method",
     "loss_factor_design",

@@ -16,7 +16,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from dvatool.design.absorber import Absorber, MaterialComparison, mode_attenuation
+from dvatool.design.absorber import Absorber, MaterialComparison, worst_attenuation
 from dvatool.design.optimise.problem import OptimisationProblem, grid_damping
 from dvatool.design.optimise.search import FreeParameters, Goal, minimise, optimise_absorbers
 from dvatool.materials.spring import DampingModel, MaterialSpring, loss_factor_spring
@@ -28,7 +28,7 @@ def material_comparison(
     model: TorsionModel,
     absorbers: Sequence[Absorber],
     index: int,
-    station: str,
+    station: str | Sequence[str],
     *,
     springs: Sequence[Spring | None] | None = None,
     xatol: float = 1e-6,
@@ -47,7 +47,7 @@ def material_comparison(
     absorbers : the absorbers as installed; ``absorbers[index]`` carries k_a and c_a at its
         tuning when it has a spring.
     index : the absorber to compare.
-    station : response station.
+    station : response station, or several (the worst of them counts).
     springs : frequency-dependent springs, one per absorber or None.
     xatol : Nelder-Mead tolerance of the unconstrained search. [-]
     min_damping : damping ratio that sets the peak grid (default: from the absorbers). [-]
@@ -77,20 +77,20 @@ def material_comparison(
     k, c, _, _ = free.apply(out.z)
     best = replace(seed, stiffness=k, damping=c)
     installed[index] = best
-    att_free = mode_attenuation(model, installed, a.mode, station, springs=others).attenuation_db
-    att = mode_attenuation(model, absorbers, a.mode, station, springs=springs).attenuation_db
+    att_free = worst_attenuation(model, installed, a.mode, station, springs=others).attenuation_db
+    att = worst_attenuation(model, absorbers, a.mode, station, springs=springs).attenuation_db
     return MaterialComparison(
         loss_factor_given=float(kappa.imag / kappa.real),
         loss_factor_needed=float(2.0 * best.damping_ratio),
-        attenuation_unconstrained_db=float(att_free),
-        attenuation_lost_db=float(att_free - att),
+        attenuation_unconstrained_db=att_free,
+        attenuation_lost_db=None if att_free is None or att is None else att_free - att,
     )
 
 
 def material_design(
     model: TorsionModel,
     absorber: Absorber,
-    station: str,
+    station: str | Sequence[str],
     spring: MaterialSpring,
     *,
     others: Sequence[Absorber] = (),
@@ -114,7 +114,7 @@ def material_design(
     model : the wheelset.
     absorber : the absorber (inertia, mode, station, starting stiffness: normally its
         equal-peak design).
-    station : response station.
+    station : response station, or several (the worst of them counts).
     spring : the material's spring law.
     others : other absorbers installed (kept fixed).
     springs : frequency-dependent springs of ``others`` (one per other absorber or None).
@@ -143,7 +143,7 @@ def material_design(
 def loss_factor_design(
     model: TorsionModel,
     absorber: Absorber,
-    station: str,
+    station: str | Sequence[str],
     loss_factor: float,
     *,
     damping_model: DampingModel = "hysteretic",
@@ -160,7 +160,7 @@ def loss_factor_design(
     ----------
     model : the wheelset.
     absorber : the absorber (inertia, mode, station, starting stiffness).
-    station : response station.
+    station : response station, or several (the worst of them counts).
     loss_factor : eta of the material at the working frequency and temperature. [-]
     damping_model : "hysteretic" or "voigt".
     others : other absorbers installed (kept fixed).

@@ -1,20 +1,23 @@
-"""The optimisers' objective: band measures of |R| at the response station (physics.md §2).
+"""The optimisers' objective: band measures of |R| at the response stations (physics.md §2).
 
 An :class:`OptimisationProblem` holds the wheelset, the absorbers (their parameters change
 during a search) and the host receptance blocks of the Woodbury form on each target's grid, so
 that one evaluation of a design is one compliance per absorber and one small solve per
-frequency. A :class:`Target` is the band of one absorber's mode on a batch of hosts whose
-natural frequencies are scaled together (a robust design's scatter, seed §3.5); its measure is
+frequency. A :class:`Target` is the band of one absorber's mode on a batch of *hosts*: every
+response station times every host whose natural frequencies are scaled together (a robust
+design's scatter, seed §3.5), station-major. Its measure is
 
-- peak (h-infinity, loss-factor): the band maximum of |R|, edges included, found on a log
-  grid spaced by the smallest damping ratio present, every local maximum refined by vectorised
-  successive parabolic interpolation of log|R| in log omega (a dedicated, faster version of
-  :func:`dvatool.model.peaks.find_peak`);
+- peak (h-infinity, loss-factor): the resonance peak of |R| (physics.md §2: the highest local
+  maximum inside the band, a band edge only when there is none), found on a log grid spaced
+  by the smallest damping ratio present, every local maximum refined by vectorised successive
+  parabolic interpolation of log|R| in log omega (a dedicated, faster version of
+  :func:`dvatool.model.peaks.band_peaks`);
 - h2: ``sqrt(int |R|^2 d omega)`` over the band by Gauss-Legendre panels.
 
-:meth:`OptimisationProblem.objective` adds up the targets' log measure ratios (each the worst
-over its hosts, ``TIE_BREAK`` times the largest interior peak added), relative to the wheelset
-without absorbers so that several modes and hosts add up on one scale.
+:meth:`OptimisationProblem.objective` adds up the targets' log measure ratios, each the worst
+over its hosts (stations and scatter), relative to the wheelset without absorbers so that
+several modes, stations and hosts add up on one scale. An undamped targeted mode has no finite
+peak without absorbers: its reference is 1 m/N.
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from dvatool.design.absorber import Absorber, absorber_arrays
+from dvatool.design.absorber import Absorber, absorber_arrays, stations_of
 from dvatool.materials.spring import MaterialSpring
 from dvatool.model.peaks import band_edges, smallest_damping_ratio
 from dvatool.model.receptance import Spring, absorber_compliance, host_receptance, woodbury_coupling
@@ -33,7 +36,6 @@ from dvatool.model.wheelset import TWO_PI, TorsionModel
 SCATTER_SAMPLES = 5  # host frequency scalings used inside a robust optimisation
 REFINE_STEPS = 3  # parabolic refinements of each grid maximum (step / 4 each)
 CANDIDATES = 3  # local maxima refined per band and host
-TIE_BREAK = 0.1  # weight of the largest interior peak when a band edge sets the maximum
 
 
 # --------------------------------------------------------------------------------------------
@@ -69,19 +71,20 @@ def grid_damping(model: TorsionModel, absorbers: Sequence[Absorber]) -> float:
 
 @dataclass
 class Target:
-    """One band (a targeted mode) evaluated on a batch of scaled hosts."""
+    """One band (a targeted mode) evaluated on a batch of hosts: n_h = n_r x n_s, every
+    response station (n_r) times every scaled host (n_s), station-major."""
 
     mode: int
     criterion: str
     scales: np.ndarray  # (n_s,)
-    lo: np.ndarray  # (n_s,) band of each host [rad/s]
+    lo: np.ndarray  # peak: (n_h,) band of each host [rad/s]; h2: (n_s,)
     hi: np.ndarray
     x: np.ndarray  # peak: (n_f,) log omega of the shared grid; h2: (n_s, n_f) nodes per host
     step: float  # grid spacing in log omega (peak)
-    inband: np.ndarray  # (n_s, n_f) bool (peak)
+    inband: np.ndarray  # (n_h, n_f) bool (peak)
     weights: np.ndarray  # (n_s, n_f) quadrature weights of int .. d omega (h2)
-    host: list[tuple[np.ndarray, ...]]  # Woodbury blocks on the grid (h2: one per host)
-    reference: np.ndarray = field(default_factory=lambda: np.ones(1))  # measure without absorbers
+    host: list[tuple[np.ndarray, ...]]  # Woodbury blocks on the grid (h2: one per scale)
+    reference: np.ndarray = field(default_factory=lambda: np.ones(1))  # (n_h,) without absorbers
 
 
 Params = tuple[np.ndarray, ...]
@@ -104,20 +107,21 @@ def _woodbury_two(h_rc, h_rd, h_dd, h_dc, comp) -> np.ndarray:
 
 
 class OptimisationProblem:
-    """Receptance at the response station for absorbers whose (k, c, eta) or material-spring
-    scale change; ``springs`` are the fixed frequency-dependent springs of installed absorbers,
+    """Receptance at the response stations for absorbers whose (k, c, eta) or material-spring
+    scale change; ``station`` is one response station or several (each is a host of every
+    target); ``springs`` are the fixed frequency-dependent springs of installed absorbers,
     ``laws`` the material springs of those being tuned (by absorber index)."""
 
     def __init__(
         self,
         model: TorsionModel,
         absorbers: Sequence[Absorber],
-        station: str,
+        station: str | Sequence[str],
         springs: Sequence[Spring | None] | None = None,
         laws: dict[int, MaterialSpring] | None = None,
     ) -> None:
         self.model = model
-        self.station = model.station_index(station)
+        self.responses = [model.station_index(s) for s in stations_of(station)]
         d, ja, ka, ca, eta = absorber_arrays(model, absorbers)
         self.stations = d
         self.inertia = ja
@@ -145,11 +149,16 @@ class OptimisationProblem:
         return out if any(s is not None for s in out) else None
 
     def host_blocks(self, omega: np.ndarray, scales: np.ndarray) -> tuple[np.ndarray, ...]:
-        """Host receptance blocks (rc, rd, dd, dc) of the Woodbury form, (n_s, n_f, ., .)."""
-        pts = [self.station, *self.stations]
+        """Host receptance blocks (rc, rd, dd, dc) of the Woodbury form, (n_r, n_s, n_f, ., .)."""
+        n_r = len(self.responses)
+        pts = [*self.responses, *self.stations]
         hosts = self.model.omega[None, :] * scales[:, None]
         h = host_receptance(self.model, omega, pts, pts, natural_omega=hosts)
-        return h[..., :1, :1], h[..., :1, 1:], h[..., 1:, 1:], h[..., 1:, :1]
+        rc = np.stack([h[..., r : r + 1, r : r + 1] for r in range(n_r)])
+        rd = np.stack([h[..., r : r + 1, n_r:] for r in range(n_r)])
+        dc = np.stack([h[..., n_r:, r : r + 1] for r in range(n_r)])
+        dd = h[..., n_r:, n_r:]
+        return rc, rd, np.broadcast_to(dd[None], (n_r, *dd.shape)), dc
 
     def response(
         self,
@@ -158,17 +167,21 @@ class OptimisationProblem:
         params: Params | None,
         blocks: tuple[np.ndarray, ...] | None = None,
     ) -> np.ndarray:
-        """|R| (n_s, n_f) at the response station [m/N]; ``params`` None: no absorbers."""
+        """|R| (n_r n_s, n_f) at the response stations (station-major) [m/N]; ``params``
+        None: no absorbers."""
         h_rc, h_rd, h_dd, h_dc = blocks if blocks is not None else self.host_blocks(omega, scales)
         r2 = self.model.rolling_radius**2
         if params is None or not self.stations:
-            return np.abs(r2 * h_rc[..., 0, 0])
-        k, c, eta = params[:3]
-        springs = self.springs(params[3] if len(params) > 3 else None)
-        comp = absorber_compliance(omega, self.inertia, k, c, eta, springs=springs)
-        if comp.shape[-1] == 2:
-            return np.abs(r2 * _woodbury_two(h_rc, h_rd, h_dd, h_dc, comp))
-        return np.abs(r2 * woodbury_coupling(h_rc, h_rd, h_dd, h_dc, comp)[..., 0, 0])
+            r = r2 * h_rc[..., 0, 0]
+        else:
+            k, c, eta = params[:3]
+            springs = self.springs(params[3] if len(params) > 3 else None)
+            comp = absorber_compliance(omega, self.inertia, k, c, eta, springs=springs)
+            if comp.shape[-1] == 2:
+                r = r2 * _woodbury_two(h_rc, h_rd, h_dd, h_dc, comp)
+            else:
+                r = r2 * woodbury_coupling(h_rc, h_rd, h_dd, h_dc, comp)[..., 0, 0]
+        return np.abs(r.reshape((-1,) + r.shape[2:]))
 
     def target(
         self,
@@ -190,17 +203,23 @@ class OptimisationProblem:
         if criterion == "h2":
             t = _h2_target(self, mode, scales, lo, hi, zeta)
         else:
-            t = _peak_target(self, mode, criterion, scales, lo, hi, zeta)
-        t.reference = self.measure(t, None)
+            n_r = len(self.responses)
+            t = _peak_target(
+                self, mode, criterion, scales, np.tile(lo, n_r), np.tile(hi, n_r), zeta
+            )
+        undamped = self.model.damping_ratios[self.model.mode_position(mode)] <= 0.0
+        # an undamped mode's peak without absorbers is unbounded: 1 m/N is the reference
+        t.reference = np.ones(n_hosts(self, t)) if undamped else self.measure(t, None)
         return t
 
     def measure(self, t: Target, params: Params | None) -> np.ndarray:
-        """Band maximum of |R| (edges included, physics.md §2) or sqrt of the band H2
-        integral, for each host (n_s,)."""
+        """Resonance peak of |R| (physics.md §2) or sqrt of the band H2 integral, for each
+        host (n_h,)."""
         return self.measures(t, params)[0]
 
     def measures(self, t: Target, params: Params | None) -> tuple[np.ndarray, np.ndarray]:
-        """(band measure, largest interior peak) for each host; for H2 both are sqrt(int)."""
+        """(measure, band maximum of |R| with the edges) for each host; for H2 both are
+        sqrt(int)."""
         return self.measures_all([t], params)[0]
 
     def measures_all(
@@ -222,13 +241,12 @@ class OptimisationProblem:
         return out  # type: ignore[return-value]
 
     def objective(self, targets: Sequence[Target], params: Params) -> float:
-        """The search's criterion: over the targets, the sum of the worst host's
-        ``log(band / reference) + TIE_BREAK log(interior / reference)``; inf if not finite."""
+        """The search's criterion: over the targets, the sum of the worst host's (station's,
+        scaled host's) ``log(measure / reference)``; inf if not finite."""
         self.evaluations += 1
         total = 0.0
-        for t, (band, interior) in zip(targets, self.measures_all(targets, params), strict=True):
-            value = np.log(band / t.reference) + TIE_BREAK * np.log(interior / t.reference)
-            total += float(np.max(value))
+        for t, (value, _) in zip(targets, self.measures_all(targets, params), strict=True):
+            total += float(np.max(np.log(value / t.reference)))
         return total if np.isfinite(total) else np.inf
 
     def group_blocks(self, ts: Sequence[Target]) -> tuple[np.ndarray, ...]:
@@ -241,12 +259,17 @@ class OptimisationProblem:
         return self._blocks[key]
 
     def own_host(self, scales: np.ndarray, pts: np.ndarray, params: Params | None) -> np.ndarray:
-        """|R| of host i at its own points pts[i] (n_s, ...) -> (n_s, ...)."""
-        n_s = pts.shape[0]
+        """|R| of host i at its own points pts[i] (n_h, ...) -> (n_h, ...)."""
+        n_h = pts.shape[0]
         flat = np.exp(pts.reshape(-1))
-        mag = self.response(flat, scales, params)  # (n_s, n_s * rest)
-        mag = mag.reshape((n_s, n_s) + pts.shape[1:])
-        return mag[np.arange(n_s), np.arange(n_s)]
+        mag = self.response(flat, scales, params)  # (n_h, n_h * rest)
+        mag = mag.reshape((n_h, n_h) + pts.shape[1:])
+        return mag[np.arange(n_h), np.arange(n_h)]
+
+
+def n_hosts(problem: OptimisationProblem, t: Target) -> int:
+    """Hosts of a target: response stations x scaled hosts."""
+    return len(problem.responses) * t.scales.size
 
 
 # --------------------------------------------------------------------------------------------
@@ -327,24 +350,27 @@ def _h2_target(
 def _h2_measure(
     problem: OptimisationProblem, t: Target, params: Params | None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """sqrt of the band H2 integral for each host, twice (band measure and interior peak)."""
+    """sqrt of the band H2 integral for each host (station-major), twice (measure and band
+    maximum)."""
     h2 = np.array(
         [
-            np.sum(w * problem.response(np.exp(x), t.scales[i : i + 1], params, b)[0] ** 2)
+            np.sum(w * problem.response(np.exp(x), t.scales[i : i + 1], params, b) ** 2, axis=-1)
             for i, (x, w, b) in enumerate(zip(t.x, t.weights, t.host, strict=True))
         ]
-    )
+    )  # (n_s, n_r)
+    h2 = h2.T.reshape(-1)
     return np.sqrt(h2), np.sqrt(h2)
 
 
 def _peak_measures(
     problem: OptimisationProblem, ts: Sequence[Target], params: Params | None
 ) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Band maximum and largest interior peak of |R| for targets on the same hosts.
+    """Resonance peak and band maximum of |R| for targets on the same hosts.
 
     A grid maximum that is a local maximum inside the band is refined by successive
-    parabolic interpolation of log|R| in log omega (:func:`_refine_peaks`); the band maximum
-    includes the edges (physics.md §2)."""
+    parabolic interpolation of log|R| in log omega (:func:`_refine_peaks`); the resonance peak
+    is the largest of them, the band maximum (edges included) where there is none
+    (physics.md §2)."""
     scales = ts[0].scales
     mag_all = problem.response(
         np.exp(np.concatenate([t.x for t in ts])), scales, params, problem.group_blocks(ts)
@@ -365,7 +391,7 @@ def _peak_measures(
         part = slice(k * CANDIDATES, (k + 1) * CANDIDATES)
         has_peak = valid[:, part].any(axis=1)
         interior = np.where(has_peak, best[:, part].max(axis=1), peak_max)
-        out.append((np.maximum(peak_max, interior), interior))
+        out.append((interior, np.maximum(peak_max, interior)))
     return out
 
 

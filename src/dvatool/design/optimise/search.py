@@ -7,7 +7,7 @@ result. Each absorber with a :class:`Goal` is optimised on its own mode's band, 
 present at their latest values; with ``joint`` all of them are then polished together on the
 sum of their criteria. A robust goal's target holds the hosts scaled by s in
 [1 - delta, 1 + delta] and the worst counts. The optimised designs are finally re-evaluated
-with the core's peak finder (:func:`dvatool.design.absorber.mode_attenuation`) and described by
+with the core's peak finder (:func:`dvatool.design.absorber.worst_attenuation`) and described by
 an :class:`~dvatool.design.absorber.Optimisation` record.
 """
 
@@ -19,7 +19,7 @@ from typing import Literal
 
 import numpy as np
 
-from dvatool.design.absorber import Absorber, Optimisation, Robustness, mode_attenuation
+from dvatool.design.absorber import Absorber, Optimisation, Robustness, worst_attenuation
 from dvatool.design.optimise.problem import (
     OptimisationProblem,
     Params,
@@ -229,7 +229,7 @@ class _Search:
 def _start(
     model: TorsionModel,
     reference: list[Absorber],
-    station: str,
+    station: str | Sequence[str],
     goals: dict[int, Goal],
     springs: Sequence[Spring | None] | None,
 ) -> _Search:
@@ -328,7 +328,7 @@ def _found(search: _Search) -> list[Absorber]:
 def optimise_absorbers(
     model: TorsionModel,
     absorbers: Sequence[Absorber],
-    station: str,
+    station: str | Sequence[str],
     goals: Sequence[Goal | None],
     *,
     joint: bool = True,
@@ -353,7 +353,8 @@ def optimise_absorbers(
     model : the wheelset.
     absorbers : starting designs, normally equal peak
         (:func:`dvatool.design.absorber.equal_peak_design`).
-    station : response station (name) where R is evaluated.
+    station : response station (name) where R is evaluated, or several: the worst of them
+        counts (in the objective and in the records' attenuations).
     goals : one :class:`Goal` (or None: keep as is) per absorber.
     joint : polish all optimised absorbers together after the one-by-one pass.
     xatol : Nelder-Mead tolerance on the log-parameters (relative tolerance on k_a, c_a). [-]
@@ -407,7 +408,7 @@ def optimise_absorbers(
 
 def _records(
     model: TorsionModel,
-    station: str,
+    station: str | Sequence[str],
     search: _Search,
     final: list[Absorber],
     outcome: dict[int, SearchOutcome],
@@ -437,8 +438,8 @@ def _records(
         worst = int(np.argmax(m_final / t.reference))
         power = 2.0 if g.criterion == "h2" else 1.0
         mode = final[i].mode
-        att = mode_attenuation(model, final, mode, station, springs=final_springs).attenuation_db
-        att0 = mode_attenuation(
+        att = worst_attenuation(model, final, mode, station, springs=final_springs).attenuation_db
+        att0 = worst_attenuation(
             model, reference, mode, station, springs=start_springs
         ).attenuation_db
         robust = None
@@ -480,12 +481,12 @@ _Installed = tuple[Sequence[Absorber], Sequence[Spring | None] | None]
 
 def _robustness(
     model: TorsionModel,
-    station: str,
+    station: str | Sequence[str],
     goal: Goal,
     start: _Installed,
     final: _Installed,
     mode: int,
-    nominal_db: float,
+    nominal_db: float | None,
 ) -> Robustness:
     """The worst case of the ``final`` and the ``start`` designs (each the absorbers and their
     frequency-dependent springs) over the goal's host frequency scatter."""
@@ -506,27 +507,27 @@ def worst_case_attenuation(
     model: TorsionModel,
     absorbers: Sequence[Absorber],
     mode: int,
-    station: str,
+    station: str | Sequence[str],
     scales: np.ndarray,
     *,
     springs: Sequence[Spring | None] | None = None,
-) -> float:
-    """Smallest attenuation of ``mode`` (physics.md §2) over hosts whose natural frequencies
-    are scaled by each of ``scales`` (the absorbers unchanged). [dB]"""
-    return float(
-        min(
-            mode_attenuation(
-                scaled_model(model, s), absorbers, mode, station, springs=springs
-            ).attenuation_db
-            for s in scales
-        )
-    )
+) -> float | None:
+    """Smallest attenuation of ``mode`` (physics.md §2, worst response station) over hosts
+    whose natural frequencies are scaled by each of ``scales`` (the absorbers unchanged);
+    None for an undamped host. [dB]"""
+    values = [
+        worst_attenuation(
+            scaled_model(model, s), absorbers, mode, station, springs=springs
+        ).attenuation_db
+        for s in scales
+    ]
+    return None if any(v is None for v in values) else float(min(values))  # type: ignore[type-var]
 
 
 def optimise_absorber(
     model: TorsionModel,
     absorber: Absorber,
-    station: str,
+    station: str | Sequence[str],
     goal: Goal,
     *,
     others: Sequence[Absorber] = (),
