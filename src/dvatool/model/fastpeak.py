@@ -137,8 +137,11 @@ def refine_maxima(
     starts: np.ndarray | None = None,
     iterations: int = 12,
     tol: float = 3e-3,
+    resonance: bool = False,
 ) -> BandPeak:
-    """Largest |R| on [lo, hi] per design, from local searches started at Re(poles).
+    """Largest |R| on [lo, hi] per design, from local searches started at Re(poles); with
+    ``resonance``, the resonance peak instead (physics.md §2): the largest maximum a search
+    reached strictly inside the band, a band edge only where no search did.
 
     Each search is Newton's method on ``phi = log |R|^2`` along the real axis,
     ``phi' = 2 Re(R'/R)``, ``phi'' = 2 Re(R''/R - (R'/R)^2``), with steps bounded by the pole's
@@ -161,6 +164,7 @@ def refine_maxima(
     better = edge > best
     best = np.where(better, edge, best)
     best_w = np.where(better, hi, best_w)
+    inner, inner_w = np.zeros(n), np.full(n, np.nan)  # largest interior maximum found
     for j in range(poles.shape[1]):
         p = poles[:, j]
         idx = poles_near_band(p, lo, hi)
@@ -178,6 +182,7 @@ def refine_maxima(
         active = np.arange(idx.size)
         sub = kernel
         finish: list[np.ndarray] = []
+        own, own_w = np.zeros(idx.size), np.full(idx.size, np.nan)  # this search's best
         for _ in range(iterations):
             wa, aa, ba, wm = w[active], a[active], b[active], wmax[active]
             r, r1, r2 = sub.evaluate(wa, 2)
@@ -185,6 +190,9 @@ def refine_maxima(
             improved = mag > top[active]
             top[active[improved]] = mag[improved]
             top_w[active[improved]] = wa[improved]
+            mine = mag > own[active]
+            own[active[mine]] = mag[mine]
+            own_w[active[mine]] = wa[mine]
             inv_r = reciprocal(r)
             g = r1 * inv_r
             d1 = 2.0 * g.real
@@ -225,8 +233,20 @@ def refine_maxima(
             improved = mag > top[done]
             top[done[improved]] = mag[improved]
             top_w[done[improved]] = w[done[improved]]
+            mine = mag > own[done]
+            own[done[mine]] = mag[mine]
+            own_w[done[mine]] = w[done[mine]]
         best[idx] = top
         best_w[idx] = top_w
+        # a search whose best point is not on an edge found an interior maximum
+        with np.errstate(invalid="ignore"):
+            inside = (own_w > lo[idx] * (1 + 1e-7)) & (own_w < hi[idx] * (1 - 1e-7))
+        better = inside & (own > inner[idx])
+        inner[idx[better]] = own[better]
+        inner_w[idx[better]] = own_w[better]
+    if resonance:
+        found = inner > 0.0
+        return BandPeak(np.where(found, inner, best), np.where(found, inner_w, best_w))
     return BandPeak(best, best_w)
 
 
@@ -244,7 +264,8 @@ def band_peaks(
     *,
     seeds: PoleSeeds | None = None,
 ) -> BandPeak:
-    """Band maximum of |R| for every design of a batch (one chunk of bounded size).
+    """Resonance peak of |R| (physics.md §2: the highest maximum inside the band, a band edge
+    only when there is none) for every design of a batch (one chunk of bounded size).
 
     Poles from :func:`~dvatool.model.poles.track_poles` when ``seeds`` (a nominal design's
     poles, :func:`pole_seeds`) are given, only those predicted near the band, with
@@ -266,7 +287,7 @@ def band_peaks(
     fallback = 0
     if batch.inertia.shape[1] > 0 and system.has_rings:
         poles = ring_poles(system, batch, lo, hi)
-        peak = refine_maxima(system, batch, lo, hi, poles)
+        peak = refine_maxima(system, batch, lo, hi, poles, resonance=True)
         return BandPeak(peak.magnitude, peak.omega, n)
     if batch.inertia.shape[1] == 0:
         system = system.without_absorbers()
@@ -314,5 +335,5 @@ def band_peaks(
             starts[:, :m] = np.where(close, pp, starts[:, :m])
         if fallback:
             starts[bad] = np.nan
-    peak = refine_maxima(system, batch, lo, hi, poles, starts=starts)
+    peak = refine_maxima(system, batch, lo, hi, poles, starts=starts, resonance=True)
     return BandPeak(peak.magnitude, peak.omega, fallback)
