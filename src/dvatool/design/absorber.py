@@ -284,7 +284,7 @@ class ModeAttenuation:
         undamped host. [dB]"""
         if self.note:
             return None
-        return float(20.0 * np.log10(self.peak_without / self.peak_with))
+        return _ratio_db(self.peak_without, self.peak_with)
 
     @property
     def band_max_attenuation_db(self) -> float | None:
@@ -292,7 +292,14 @@ class ModeAttenuation:
         [dB]"""
         if self.note:
             return None
-        return float(20.0 * np.log10(self.band_max_without / self.band_max_with))
+        return _ratio_db(self.band_max_without, self.band_max_with)
+
+
+def _ratio_db(without: float, with_absorbers: float) -> float:
+    """20 log10(without / with) [dB]; nan or inf (not an exception) for zero peaks, which
+    :func:`dvatool.design.run.run_design` then reports."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return float(20.0 * np.log10(np.float64(without) / np.float64(with_absorbers)))
 
 
 def mode_attenuation(
@@ -354,7 +361,7 @@ def worst_station(per_station: Sequence[ModeAttenuation]) -> ModeAttenuation:
 
     def key(m: ModeAttenuation) -> float:
         a = m.attenuation_db
-        return -np.inf if a is None else a
+        return -np.inf if a is None or np.isnan(a) else a
 
     return min(per_station, key=key)
 

@@ -270,7 +270,7 @@ class DesignReport:
                 "Attenuation at each response station",
                 [STATION_COLUMN, *MODE_COLUMNS],
                 every,
-                name="stations",
+                name="modes_by_station",
             ),
         ]
 

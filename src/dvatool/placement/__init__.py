@@ -1,0 +1,1 @@
+"""``dvatool place``: where each absorber should go (docs/placement.md)."""
