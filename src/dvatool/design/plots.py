@@ -11,7 +11,7 @@ the result; data stay SI, only the axes show dB.
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -22,6 +22,7 @@ from dvatool.model.wheelset import TWO_PI
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
+    from dvatool.design.absorber import ModeAttenuation
     from dvatool.design.run import DesignResult
 
 
@@ -49,7 +50,10 @@ def plot_receptance(result: DesignResult, points: int = 3000) -> Figure:
         zoom.semilogx(f[sel], r0[sel], ":", color="0.25", label="without absorber")
         zoom.semilogx(f[sel], r1[sel], "-", color="tab:red", label=with_label)
         zoom.axvline(mode.frequency_hz, color="tab:blue", lw=0.8, ls="--", alpha=0.6)
-        zoom.set_title(f"mode {mode.mode}: {mode.attenuation_db:.1f} dB attenuation", fontsize=10)
+        shown = result.by_station.get(result.station, result.modes)[i]
+        _mark_peaks(zoom, shown, result.station)
+        worst = f", worst at {mode.station}" if len(result.response_stations) > 1 else ""
+        zoom.set_title(f"mode {mode.mode}: {_attenuation_text(mode)}{worst}", fontsize=10)
         axes.append(zoom)
     ax.semilogx(f, r0, ":", color="0.25", lw=1.4, label="without absorber")
     ax.semilogx(f, r1, "-", color="tab:red", lw=1.4, label=with_label)
@@ -71,7 +75,7 @@ def plot_receptance(result: DesignResult, points: int = 3000) -> Figure:
         a.set_ylabel("|R_xx| [dB re 1 m/N]")
         a.grid(True, which="both", alpha=0.3)
     if n_zoom:
-        axes[-1].legend(loc="lower left", fontsize=8)
+        axes[-1].legend(loc="upper right", fontsize=7)
     ax.legend(loc="lower left")
     title = result.name or "wheelset"
     ax.set_title(
@@ -80,6 +84,49 @@ def plot_receptance(result: DesignResult, points: int = 3000) -> Figure:
         fontsize=10,
     )
     return fig
+
+
+def _attenuation_text(mode: ModeAttenuation) -> str:
+    if mode.attenuation_db is None:
+        return f"attenuation not given ({mode.note})"
+    return f"{mode.attenuation_db:.1f} dB attenuation"
+
+
+def _mark_peaks(ax: Any, mode: ModeAttenuation, shown: str) -> None:
+    """Shade the mode's band (physics.md §2) and mark the resonance peaks the attenuation uses
+    (the band maximum too, where it is elsewhere); figures of ``mode.station``, marked only
+    when that is the station whose receptance is shown."""
+    lo, hi = mode.band_hz
+    ax.axvspan(lo, hi, color="0.5", alpha=0.07, lw=0, label="attenuation band")
+    if mode.station not in ("", shown):
+        return
+    if np.isfinite(mode.peak_without):
+        ax.plot(
+            mode.peak_frequency_without_hz,
+            db(np.array(mode.peak_without)),
+            "v",
+            color="0.25",
+            ms=6,
+            label="peak without",
+        )
+    ax.plot(
+        mode.peak_frequency_with_hz,
+        db(np.array(mode.peak_with)),
+        "v",
+        color="tab:red",
+        ms=6,
+        label="peak with (used)",
+    )
+    if mode.band_max_with > mode.peak_with * (1 + 1e-9):
+        ax.plot(
+            mode.band_max_frequency_with_hz,
+            db(np.array(mode.band_max_with)),
+            "o",
+            mfc="none",
+            color="tab:red",
+            ms=6,
+            label="band maximum with (not used)",
+        )
 
 
 def equal_peak_versions(result: DesignResult) -> list[Absorber]:
@@ -152,7 +199,8 @@ def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
                     label=f"optimised, host frequencies x {s:g}",
                 )
         methods = ", ".join(sorted({a.method for a in result.absorbers if a.mode == mode.mode}))
-        ax.set_title(f"mode {mode.mode} ({methods}): {mode.attenuation_db:.2f} dB", fontsize=10)
+        att = "-" if mode.attenuation_db is None else f"{mode.attenuation_db:.2f} dB"
+        ax.set_title(f"mode {mode.mode} ({methods}): {att}", fontsize=10)
         _plain_log_ticks(ax)
         ax.set_xlabel("frequency [Hz]")
         ax.set_ylabel("|R_xx| [dB re 1 m/N]")

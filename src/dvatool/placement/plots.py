@@ -7,8 +7,6 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-import numpy as np
-
 from dvatool.io.plotting import _pyplot
 
 if TYPE_CHECKING:
@@ -54,7 +52,6 @@ def plot_placement(result: PlacementResult) -> Figure:
                     color=colours[k % len(colours)],
                     edgecolor="black" if c.station == p.configured_station else "none",
                     linewidth=1.2,
-                    label=f"mode {m}" if g == 0 and j == 0 else None,
                 )
                 ax.text(xb, v, f"{v:.1f}", ha="center", va="bottom", fontsize=7)
             if c.station == p.best_station:
@@ -75,11 +72,20 @@ def plot_placement(result: PlacementResult) -> Figure:
         if g < len(result.absorbers) - 1:
             ax.axvline(x0 - 1, color="0.7", lw=0.8)
     ax.set_xticks(ticks, labels, fontsize=8)
-    ax.set_ylim(0, 1.32 * top)
+    ax.set_ylim(0, 1.38 * top)
     ax.set_ylabel("attenuation [dB]")
-    ax.plot([], [], marker="*", color="tab:red", ms=9, ls="none", label="best station")
-    ax.bar([np.nan], [0], color="white", edgecolor="black", label="configured station")
-    ax.legend(loc="upper center", fontsize=8, ncols=4)
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    handles = [
+        Patch(color=colours[k % len(colours)], label=f"mode {m} (worst response station)")
+        for k, m in enumerate(modes)
+    ]
+    handles += [
+        Patch(facecolor="white", edgecolor="black", label="configured station"),
+        Line2D([], [], marker="*", color="tab:red", ms=9, ls="none", label="best station"),
+    ]
+    ax.legend(handles=handles, loc="upper center", fontsize=8, ncols=2)
     ax.grid(True, axis="y", alpha=0.3)
     ax.set_title(
         f"{result.name or 'wheelset'}: absorber placement, response worst of "
