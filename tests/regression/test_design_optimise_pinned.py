@@ -28,18 +28,21 @@ def run(data):
 
 
 def test_joint_h_infinity_bench():
+    # re-pinned: A2 at the gear and H-infinity on the resonance peaks (physics.md §2); on the
+    # band maximum A2 had been pushed to 430 Hz to lower the band edge on mode 1's flank
     result = run(bench(["h-infinity", "h-infinity"]))
-    assert [m.attenuation_db for m in result.modes] == pytest.approx([24.068, 17.937], abs=0.01)
+    assert [m.attenuation_db for m in result.modes] == pytest.approx([23.293, 17.774], abs=0.01)
     a1, a2 = result.absorbers
-    assert a1.tuned_frequency_hz == pytest.approx(216.21, abs=0.05)
-    assert a2.tuned_frequency_hz == pytest.approx(429.57, abs=0.1)
+    assert a1.tuned_frequency_hz == pytest.approx(228.00, abs=0.05)
+    assert a2.tuned_frequency_hz == pytest.approx(452.74, abs=0.1)
 
 
 def test_one_by_one_h_infinity_bench():
     data = bench(["h-infinity", "h-infinity"])
     data["design"] = {"joint": False}
     result = run(data)
-    assert [m.attenuation_db for m in result.modes] == pytest.approx([23.910, 17.955], abs=0.01)
+    # re-pinned as test_joint_h_infinity_bench
+    assert [m.attenuation_db for m in result.modes] == pytest.approx([23.294, 17.773], abs=0.01)
 
 
 def test_loss_factor_bench_a1():
@@ -68,4 +71,5 @@ def test_h2_bench_a1():
 
 def test_reference_configs_still_equal_peak():
     result = run_design(load_config(CONFIGS / "ltn_inrets_bench.toml"))
-    assert [m.attenuation_db for m in result.modes] == pytest.approx([20.66, 17.80], abs=0.01)
+    # A2 at the gear: Table 1's optimum on mode 1 (seed: 23 dB), resonance peaks (physics.md §2)
+    assert [m.attenuation_db for m in result.modes] == pytest.approx([22.88, 17.60], abs=0.01)

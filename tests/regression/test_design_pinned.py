@@ -9,9 +9,12 @@ from dvatool.design.run import run_design
 
 PINNED = {
     # config fixture: {mode: attenuation dB}
-    "bench_config": {1: 20.6627, 2: 17.8004},
+    # bench and metro re-pinned: A2 moved to the gear (Table 1's arrangement; at the wheel its
+    # inertia detuned A1 by 2.2 dB) and the attenuation is the resonance-peak ratio (mode 2's
+    # band maximum is the 329.5 Hz band edge: 14.07 dB, kept as band_max_attenuation_db)
+    "bench_config": {1: 22.8777, 2: 17.5973},
     "realised_config": {1: 16.0200},
-    "metro_config": {1: 20.6627, 2: 17.8004},
+    "metro_config": {1: 22.8777, 2: 17.5973},
 }
 
 

@@ -12,12 +12,16 @@ from dvatool.sensitivity import study as se
 
 FACTORS = np.array([0.5, 0.8, 1.2, 1.5])
 PINNED = {
-    # parameter: (band-peak attenuation dB, attenuation at resonance dB) at FACTORS
-    "inertia": ([5.9410, 13.2555, 21.9508, 16.8687], [25.0435, 27.4677, 22.3275, 19.6877]),
-    "stiffness": ([12.2617, 19.9862, 14.7523, 9.4605], [22.0874, 22.2629, 29.0881, 28.0840]),
-    "damping": ([19.0549, 20.5731, 20.3174, 19.4126], [28.0788, 26.9267, 26.1969, 25.9118]),
-    "frequency": ([2.4756, 9.1403, 17.2028, 14.7462], [24.1639, 27.0479, 22.9368, 27.5045]),
-    "host_damping": ([26.1915, 22.4074, 19.2685, 17.6071], [32.3481, 28.3632, 24.9712, 23.1302]),
+    # parameter: (band-peak attenuation dB, attenuation at resonance dB) at FACTORS.
+    # Re-pinned when A2 moved to the gear (Table 1's arrangement, docs/placement.md): A1 is no
+    # longer detuned by A2's inertia at the wheel. The resonance-peak definition of the band
+    # peak (physics.md §2) changes none of these mode-1 values (checked: the same to 1e-4 dB
+    # with the band maximum).
+    "inertia": ([4.9370, 15.7981, 18.4188, 14.2106], [11.8712, 21.2022, 22.0885, 19.1617]),
+    "stiffness": ([10.4165, 17.0903, 17.5963, 10.6460], [12.0487, 19.2410, 24.7110, 21.2846]),
+    "damping": ([19.7899, 22.2604, 22.7122, 21.0648], [28.6144, 25.5928, 22.7762, 21.2416]),
+    "frequency": ([1.7709, 10.5796, 13.5888, 7.7026], [14.0539, 20.3534, 16.6582, 10.3135]),
+    "host_damping": ([28.6259, 24.7079, 21.4008, 19.6205], [29.7926, 25.8769, 22.5725, 20.7939]),
 }
 
 
@@ -43,7 +47,9 @@ def test_pinned_monte_carlo(study, bench_config):
         if (v := getattr(scatter, k)) is not None
     ]
     mc = sr.monte_carlo(study, dists, 20000, seed=0)
-    assert mc.yield_() == pytest.approx(0.99755, abs=2e-4)  # a few samples at 15 dB
+    # re-pinned with A2 at the gear (see PINNED): every sample is above 15 dB now
+    assert mc.yield_() == 1.0
     pct = mc.percentiles()
-    assert pct["5"] == pytest.approx(16.9635, abs=2e-4)
-    assert pct["50"] == pytest.approx(20.5621, abs=2e-4)
+    assert pct["1"] == pytest.approx(18.1846, abs=2e-4)
+    assert pct["5"] == pytest.approx(19.1786, abs=2e-4)
+    assert pct["50"] == pytest.approx(21.6047, abs=2e-4)

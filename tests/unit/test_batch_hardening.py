@@ -284,10 +284,10 @@ EDGE_CASES = {
         0,
         'warning: {f}: absorbers[0].station: "gear" is near a node of mode 1 (amplitude 0.05',
     ),
-    "zero_damping": (
+    "zero_damping": (  # designs (Den Hartog's textbook case); the attenuation is not given
         BENCH.replace("damping_ratio = 0.005", "damping_ratio = 0.0", 1),
-        2,
-        "error: {f}: absorbers[0].mode: mode 1 has zero damping",
+        0,
+        "warning: {f}: mode 1 is undamped: the host is undamped: its peak is unbounded",
     ),
     "coincident_modes": (
         BENCH.replace("frequency = 462.960", "frequency = 234.4901"),
@@ -324,4 +324,14 @@ def test_numerical_edge_cases_warn_or_fail_clearly(tmp_path, case):
     assert "Traceback" not in res.output and "RuntimeWarning" not in res.output
     if code == 0:
         assert_finite(json.loads(res.stdout))
-        assert "null" not in res.stdout
+        if case != "zero_damping":
+            assert "null" not in res.stdout
+            return
+        # the undamped mode: null exactly where the issue asks for it (unbounded peak without)
+        modes = json.loads(res.stdout)["modes"]
+        nulls = sorted(k for k, v in modes[0].items() if v is None)
+        assert nulls == sorted(
+            ["peak_without", "attenuation_db", "band_max_without", "band_max_attenuation_db"]
+        )
+        assert modes[0]["attenuation_note"] == "the host is undamped: its peak is unbounded"
+        assert modes[0]["peak_with"] > 0 and None not in modes[1].values()

@@ -216,9 +216,16 @@ CASES = [
         ["wheelset.modes[1].shape: missing station(s) gear"],
     ),
     (
-        "zero-damped target mode",
-        BENCH.replace("damping_ratio = 0.005", "damping_ratio = 0.0", 1),
-        ["absorbers[0].mode: mode 1 has zero damping"],
+        "response station list naming an unknown station",
+        BENCH.replace(
+            'response_station = "wheel_left"', 'response_station = ["wheel_left", "wheel_rite"]'
+        ),
+        ["wheelset.response_station[1]: unknown station \"wheel_rite\" (did you mean 'wheel_right'?)"],
+    ),
+    (
+        "empty response station list",
+        BENCH.replace('response_station = "wheel_left"', "response_station = []"),
+        ["wheelset.response_station: an empty list: give at least one station"],
     ),
 ]
 

@@ -104,7 +104,8 @@ def test_design_figures_from_the_bench():
     result = run_design(parse_config(bench(), "f"))
     figures = figures_of("design", result)
     assert sorted(figures) == ["attenuation_db[1]", "attenuation_db[2]"]
-    assert figures["attenuation_db[1]"] == pytest.approx(20.66, abs=0.01)  # core's current value
+    # core's current value: A2 at the gear since Table 1's arrangement (was 20.66 at the wheel)
+    assert figures["attenuation_db[1]"] == pytest.approx(22.88, abs=0.01)
 
 
 def write(tmp_path: Path, text: str) -> Path:
@@ -119,7 +120,8 @@ def test_design_exits_1_on_a_failed_criterion_and_keeps_stdout(tmp_path):
     assert result.exit_code == 1, result.output
     assert json.loads(result.stdout)["modes"][1]["index"] == 2
     assert "criterion failed" in result.stderr
-    assert "min_attenuation_db[mode 2]: 17.80 dB < 18.00 dB required (short by 0.20 dB)" in (
+    # mode 2: 17.60 dB, its resonance peaks with A2 at the gear (physics.md §2)
+    assert "min_attenuation_db[mode 2]: 17.60 dB < 18.00 dB required (short by 0.40 dB)" in (
         result.stderr
     )
     assert "min_yield: not evaluated" in result.stderr

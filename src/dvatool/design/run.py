@@ -332,6 +332,12 @@ def run_design(config: Config, file: str = "<config>") -> DesignResult:
     for per_station in result.by_station.values():
         _check_finite(per_station)
     warnings += close_mode_warnings(model, [m.mode for m in result.modes])
+    warnings += [
+        f"mode {m.mode} is undamped: {m.note}; its attenuation is not given (peak with "
+        "absorbers reported)"
+        for m in result.modes
+        if m.note
+    ]
     if not absorbers:
         warnings.append("no [[absorbers]]: nothing to design or evaluate")
     return DesignResult(**{**result.__dict__, "warnings": warnings})

@@ -31,7 +31,7 @@ import numpy as np
 from dvatool.design.absorber import Absorber, rolling_receptance_with
 from dvatool.materials.models import Material
 from dvatool.materials.spring import MaterialSpring
-from dvatool.model.peaks import band_edges, find_peak, smallest_damping_ratio
+from dvatool.model.peaks import band_edges, find_resonance_peak, smallest_damping_ratio
 from dvatool.model.receptance import Spring
 from dvatool.model.wheelset import TWO_PI, TorsionModel
 
@@ -508,10 +508,11 @@ def band_peak(
     mounted: Sequence[Mounted],
     temperature: float,
 ) -> tuple[float, float]:
-    """Largest |R| in the mode's band (physics.md §2) with ``mounted``. [rad/s], [m/N]"""
+    """Resonance peak of |R| in the mode's band (physics.md §2: the highest local maximum inside
+    the band, an edge only when there is none) with ``mounted``. [rad/s], [m/N]"""
     lo, hi = band_edges(model, mode)
     zmin = smallest_damping_ratio(model, [m.equivalent_damping_ratio(temperature) for m in mounted])
-    return find_peak(
+    return find_resonance_peak(
         lambda x: np.abs(receptance_with_rings(model, x, station, mounted, temperature)),
         lo,
         hi,
