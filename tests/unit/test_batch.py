@@ -119,7 +119,8 @@ def test_batch_mixed_tree_exit_2_summary_and_junit(tree, tmp_path):
     }
     short = next(r for r in summary["configs"] if r["config"] == "short")
     assert [c["status"] for c in short["criteria"]] == ["pass", "fail"]
-    assert short["figures"]["attenuation_db[2]"] == pytest.approx(17.80, abs=0.01)
+    # mode 2's resonance peaks with A2 at the gear (physics.md §2; the band edge gave 14.07)
+    assert short["figures"]["attenuation_db[2]"] == pytest.approx(17.60, abs=0.01)
     negative = next(r for r in summary["configs"] if r["config"] == "negative")
     assert negative["errors"] == [
         f"{tree / 'broken' / 'negative.toml'}: wheelset.rolling_radius: must be > 0 (got -1.0)"
@@ -142,7 +143,7 @@ def test_batch_mixed_tree_exit_2_summary_and_junit(tree, tmp_path):
     n_cases = len(summary["configs"]) + sum(len(r["criteria"]) for r in summary["configs"])
     assert (root.get("tests"), root.get("failures"), root.get("errors")) == (str(n_cases), "1", "3")
     case = root.find("testsuite[@name='short']/testcase[@name='min_attenuation_db[mode 2]']")
-    assert "short by 0.20 dB" in case.find("failure").get("message")
+    assert "short by 0.40 dB" in case.find("failure").get("message")
     assert root.find("testsuite[@name='syntax']/testcase[@name='run']/error") is not None
 
 

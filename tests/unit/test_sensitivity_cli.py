@@ -29,7 +29,7 @@ def test_sweep_json_contract():
     assert len(p["factors"]) == 11 == len(p["peak_attenuation_db"])
     assert len(p["resonance_attenuation_db"]) == 11
     assert p["factors"][5] == 1.0
-    assert p["peak_attenuation_db"][5] == pytest.approx(20.6627, abs=1e-3)
+    assert p["peak_attenuation_db"][5] == pytest.approx(22.8777, abs=1e-3)  # A2 at the gear
     assert p["threshold_db"] == 15.0 and p["absorbers"] == ["A1"]
 
 
@@ -56,7 +56,7 @@ def test_map_json_and_files(tmp_path):
     p = json.loads(r.stdout)
     assert p["parameters"] == ["inertia", "stiffness"]
     assert len(p["peak_attenuation_db"]) == 5 and len(p["peak_attenuation_db"][0]) == 5
-    assert p["peak_attenuation_db"][2][2] == pytest.approx(20.6627, abs=1e-3)
+    assert p["peak_attenuation_db"][2][2] == pytest.approx(22.8777, abs=1e-3)  # A2 at the gear
     assert {f.name for f in out.iterdir()} == {
         "sensitivity.json", "sensitivity_summary.csv", "sensitivity_map.csv", "map.png"
     }  # fmt: skip
