@@ -13,7 +13,9 @@ from dvatool.cli import app
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
 
-def write(tmp_path: Path, name: str, source: str, criteria: str, threshold_db: float = 15.0) -> Path:
+def write(
+    tmp_path: Path, name: str, source: str, criteria: str, threshold_db: float = 15.0
+) -> Path:
     text = (CONFIGS / source).read_text()
     # the bench's yield at 15 dB is 1.0 (A2 at the gear): a failing yield needs a higher threshold
     text = text.replace("threshold_db = 15.0", f"threshold_db = {threshold_db}")

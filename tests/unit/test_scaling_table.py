@@ -198,6 +198,17 @@ def _payloads() -> list[dict]:
     raw["absorbers"] = raw["absorbers"][:1]
     raw["absorbers"][0]["method"] = "h2"
     out.append(DesignReport(run_design(parse_config(raw))).payload())
+    # several response stations: the per-station records
+    raw = load_config(CONFIGS / "ltn_inrets_bench.toml").model_dump(exclude_none=True)
+    raw["wheelset"]["response_station"] = ["wheel_left", "wheel_right"]
+    out.append(DesignReport(run_design(parse_config(raw))).payload())
+    # dvatool place
+    from dvatool.placement.report import PlacementReport
+    from dvatool.placement.study import run_placement
+
+    out.append(
+        PlacementReport(run_placement(load_config(CONFIGS / "ltn_inrets_bench.toml"))).payload()
+    )
     return out
 
 

@@ -178,3 +178,64 @@ def config_realised_attenuation() -> float:
     model = build_model(config)
     absorbers = design_absorbers(config, model)[0]
     return mode_attenuation(model, absorbers, 1, "wheel_left").attenuation_db
+
+
+UNDAMPED_CONFIG = """
+name = "undamped single mode"
+[wheelset]
+rolling_radius = 1.0
+[[wheelset.modes]]
+frequency = 100.0
+damping_ratio = 0.0
+modal_inertia = 1.0
+shape = { w = 1.0 }
+[[absorbers]]
+name = "A"
+mode = 1
+station = "w"
+inertia_ratio = 0.036
+method = "h-infinity"
+[criteria]
+min_attenuation_db = 10.0
+"""
+
+
+def test_undamped_host_designs_and_h_infinity_is_nishihara_asami(tmp_path):
+    """The textbook case through ``dvatool design``: a targeted mode with zero damping designs
+    (Den Hartog; Nishihara & Asami 2002), the attenuation is null with the reason, the peak
+    with the absorber is reported, and H-infinity on the resonance peaks (physics.md §2) is
+    the closed-form optimum: peak x k_1 equal to the brute-force peak of the closed-form
+    design to 1e-6 (the issue's tolerance), tuning to 1e-6. The criterion on it is "not
+    evaluated", with the reason, and does not fail the run."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from dvatool.cli import app
+    from dvatool.config import parse_config
+    import tomllib
+    from dvatool.design.run import run_design
+
+    lam = 0.036
+    result = run_design(parse_config(tomllib.loads(UNDAMPED_CONFIG), "undamped"))
+    mode = result.modes[0]
+    assert (
+        mode.attenuation_db is None and mode.note == "the host is undamped: its peak is unbounded"
+    )
+    tuning, _ = nishihara_asami(lam)
+    k1 = (TWO_PI * F1) ** 2
+    assert result.absorbers[0].tuned_frequency_hz / F1 == pytest.approx(tuning, rel=1e-6)
+    exact = brute_force_peak(tuning, nishihara_asami(lam)[1], lam)
+    assert mode.peak_with * k1 == pytest.approx(exact, rel=1e-6)
+
+    path = tmp_path / "undamped.toml"
+    path.write_text(UNDAMPED_CONFIG)
+    run = CliRunner().invoke(app, ["design", str(path), "-f", "json"])
+    assert run.exit_code == 0, run.output
+    payload = json.loads(run.stdout)
+    assert payload["modes"][0]["attenuation_db"] is None
+    assert payload["modes"][0]["attenuation_note"] == mode.note
+    assert payload["modes"][0]["peak_with"] == pytest.approx(mode.peak_with, rel=1e-12)
+    assert "min_attenuation_db[mode 1]: not evaluated: the host is undamped" in run.stderr
+    table = CliRunner().invoke(app, ["design", str(path)])
+    assert "attenuation not given: the host is undamped" in table.stdout
