@@ -221,7 +221,8 @@ CASES = [
             'response_station = "wheel_left"', 'response_station = ["wheel_left", "wheel_rite"]'
         ),
         [
-            "wheelset.response_station[1]: unknown station \"wheel_rite\" (did you mean 'wheel_right'?)"
+            'wheelset.response_station[1]: unknown station "wheel_rite" '
+            "(did you mean 'wheel_right'?)"
         ],
     ),
     (

@@ -208,12 +208,12 @@ def test_undamped_host_designs_and_h_infinity_is_nishihara_asami(tmp_path):
     design to 1e-6 (the issue's tolerance), tuning to 1e-6. The criterion on it is "not
     evaluated", with the reason, and does not fail the run."""
     import json
+    import tomllib
 
     from typer.testing import CliRunner
 
     from dvatool.cli import app
     from dvatool.config import parse_config
-    import tomllib
     from dvatool.design.run import run_design
 
     lam = 0.036
