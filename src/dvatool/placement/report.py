@@ -128,7 +128,8 @@ class PlacementReport:
             f"inertia: {r.rule.describe()}. Each row is `dvatool design` with that absorber "
             "there (inertia_ratio = J_a / m), the others at their configured stations; mode k "
             f"[dB]: attenuation of the resonance peak (physics.md §2), worst of {stations}; "
-            "worst: the smallest over the targeted modes; best: the largest worst; a node of the "
+            "worst: the smallest over the targeted modes; best: the most dB on the absorber's own "
+            "mode (then the largest worst); a node of the "
             "absorber's mode is infeasible (an absorber there does nothing)."
         ]
         out = [

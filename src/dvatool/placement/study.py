@@ -233,7 +233,17 @@ def run_placement(
                 _candidate(config, model, i, station, rule, designed[i], base_worst, file, warnings)
             )
         feasible = [c for c in found if c.feasible]
-        best = max(feasible, key=lambda c: _score(c.worst_db)).station if feasible else None
+        # its own mode first (what the absorber is for), then the worst over every mode (how
+        # much it detunes the others): the worst case alone would trade dB of the absorber's
+        # own mode for a fraction of a dB of the weakest one
+        best = (
+            max(
+                feasible,
+                key=lambda c: (_score(c.attenuation_db.get(spec.mode)), _score(c.worst_db)),
+            ).station
+            if feasible
+            else None
+        )
         placements.append(AbsorberPlacement(name, spec.mode, spec.station, found, best))
     best = _best_combination(config, model, placements, file)
     return PlacementResult(
