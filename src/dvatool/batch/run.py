@@ -193,15 +193,19 @@ def _evaluate(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
     from dvatool.criteria import evaluate_criteria, merge_figures, overall
     from dvatool.design.run import numerical_problem
     from dvatool.io.problems import ConfigError
+    from dvatool.plausibility import plausibility_warnings
 
     try:
         config = parse_config(job.document or {}, job.file)
     except ConfigError as exc:
         return _error(job, exc.lines())
     name = config.name or ""
+    implausible = [f"{job.file}: {w}" for w in plausibility_warnings(config)]
+    if job.strict and implausible:
+        return _error(job, [f"{line} (--strict)" for line in implausible], name)
     names = job.analyses or tuple(a.name for a in ANALYSES.values() if a.applies(config))
     figures: dict[str, float] = {}
-    warnings: list[str] = []
+    warnings: list[str] = implausible
     files: dict[str, bytes] = {}
     for analysis_name in names:
         analysis = ANALYSES.get(analysis_name)

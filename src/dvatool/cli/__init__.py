@@ -16,6 +16,7 @@ from dvatool.cli import materials as _materials
 from dvatool.cli import modes as _modes
 from dvatool.cli import ring as _ring
 from dvatool.cli import scale as _scale
+from dvatool.cli import schema as _schema
 from dvatool.cli import sensitivity as _sensitivity
 from dvatool.cli import simulate as _simulate
 from dvatool.cli.common import use_file_backend
@@ -24,7 +25,7 @@ app = typer.Typer(
     name="dvatool",
     help="Torsional vibration absorbers for railway wheelsets against rutting corrugation.",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
 )
@@ -55,6 +56,7 @@ app.command()(_sensitivity.sensitivity)
 app.command()(_scale.scale)
 app.command()(_corrugation.corrugation)
 app.command()(_batch.batch)
+app.command()(_schema.schema)
 
 
 def main() -> None:

@@ -60,7 +60,12 @@ def batch(
         float, typer.Option("--timeout", min=0.0, help="Seconds per config (0: no limit).")
     ] = 600.0,
     strict: Annotated[
-        bool, typer.Option("--strict", help="A criterion that was not evaluated fails.")
+        bool,
+        typer.Option(
+            "--strict",
+            help="A criterion that was not evaluated fails; an implausible value (a likely "
+            "unit slip) is an error of its config.",
+        ),
     ] = False,
     plots: Annotated[
         bool,

@@ -36,6 +36,12 @@ FormatOption = Annotated[
 OutOption = Annotated[
     Path | None, typer.Option("--out", "-o", help="Folder for result files and plots.")
 ]
+StrictOption = Annotated[
+    bool,
+    typer.Option(
+        "--strict", help="Implausible values (likely unit slips) are errors (exit 2), not warnings."
+    ),
+]
 
 
 def use_file_backend() -> None:
@@ -53,7 +59,8 @@ def use_file_backend() -> None:
 
 
 def stdout_console() -> Console:
-    return Console(highlight=False, soft_wrap=False, width=max(Console().width, 160))
+    """The console of tables: as wide as the terminal (``COLUMNS`` when not a terminal)."""
+    return Console(highlight=False, soft_wrap=False)
 
 
 def warn(message: str) -> None:
@@ -76,11 +83,21 @@ def _escape(text: str) -> str:
     return escape(text)
 
 
-def load_or_exit(path: Path) -> Config:
+def load_or_exit(path: Path, *, strict: bool = False) -> Config:
+    """Read and validate ``path``; bad input exits 2. Implausible values (likely unit slips,
+    :mod:`dvatool.plausibility`) are warnings on stderr, errors with ``strict``."""
+    from dvatool.plausibility import plausibility_warnings
+
     try:
-        return load_config(path)
+        config = load_config(path)
     except ConfigError as exc:
         fail_input(exc.lines())
+    lines = [f"{path}: {w}" for w in plausibility_warnings(config)]
+    if strict and lines:
+        fail_input([f"{line} (--strict)" for line in lines])
+    for line in lines:
+        warn(line)
+    return config
 
 
 def guarded(func: Callable[[], Any], file: str) -> Any:
@@ -102,7 +119,32 @@ def guarded(func: Callable[[], Any], file: str) -> Any:
         fail_input([f"{file}: {numerical_problem(exc)}"])
 
 
-def output(result: Any, fmt: OutputFormat) -> None:
+class _Warned:
+    """A report whose JSON payload lists the input's plausibility warnings under ``warnings``
+    (before the command's own warnings, if it has any)."""
+
+    def __init__(self, report: Any, warnings: list[str]) -> None:
+        self._report = report
+        self._warnings = warnings
+
+    def payload(self) -> dict[str, Any]:
+        payload = dict(self._report.payload())
+        payload["warnings"] = [*self._warnings, *payload.get("warnings", [])]
+        return payload
+
+    def tables(self) -> list[Any]:
+        return self._report.tables()
+
+
+def output(result: Any, fmt: OutputFormat, *, config: Config | None = None) -> None:
+    """The report on stdout; with ``config``, a JSON payload also lists its implausible values
+    (``warnings``, only when there are any)."""
+    if config is not None:
+        from dvatool.plausibility import plausibility_warnings
+
+        warnings = plausibility_warnings(config)
+        if warnings:
+            result = _Warned(result, warnings)
     emit(result, fmt, stdout_console(), sys.stdout.write)
 
 

@@ -11,6 +11,7 @@ from dvatool.cli.common import (
     FormatOption,
     OutOption,
     PlotFormat,
+    StrictOption,
     fail_input,
     guarded,
     load_or_exit,
@@ -61,6 +62,7 @@ def corrugation(
     plot_format: Annotated[
         PlotFormat, typer.Option("--plot-format", help="Format of the plots written with --out.")
     ] = PlotFormat.png,
+    strict: StrictOption = False,
 ) -> None:
     """Corrugation growth rate Re G vs frequency and wavelength (seed Eq. 16) without and with
     the absorbers of FILE, and the months between grindings (seed §4.3-4.4).
@@ -73,12 +75,12 @@ def corrugation(
 
     problems = []
     grids = {}
-    for name, text, lo_min, strict in (
+    for name, text, lo_min, positive_lo in (
         ("--frequency", frequency, 0.0, True),
         ("--inertia-ratio", inertia_ratio, 0.0, False),
     ):
         try:
-            grids[name] = parse_grid(text, name, lo_min=lo_min, strict_lo=strict)
+            grids[name] = parse_grid(text, name, lo_min=lo_min, strict_lo=positive_lo)
         except ValueError as exc:
             problems.append(str(exc))
     if problems:
@@ -91,7 +93,7 @@ def corrugation(
     from dvatool.corrugation.run import run_corrugation
     from dvatool.io.files import OutputOptions
 
-    config = load_or_exit(file)
+    config = load_or_exit(file, strict=strict)
     result = guarded(
         lambda: run_corrugation(config, str(file), frequency_hz=f, inertia_ratios=ratios),
         str(file),
@@ -100,4 +102,4 @@ def corrugation(
         warn(f"{file}: {w}")
     if out is not None:
         write_files(out, outputs(result, OutputOptions(plot_format=plot_format.value)))
-    output(CorrugationReport(result), format)
+    output(CorrugationReport(result), format, config=config)

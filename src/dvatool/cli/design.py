@@ -11,6 +11,7 @@ from dvatool.cli.common import (
     FormatOption,
     OutOption,
     PlotFormat,
+    StrictOption,
     guarded,
     load_or_exit,
     output,
@@ -27,6 +28,7 @@ def design(
     plot_format: Annotated[
         PlotFormat, typer.Option("--plot-format", help="Format of the plot written with --out.")
     ] = PlotFormat.png,
+    strict: StrictOption = False,
 ) -> None:
     """Design the absorbers of FILE (equal peak, H∞, H2, loss-factor, robust, or as given) and
     report their attenuation.
@@ -42,11 +44,11 @@ def design(
     from dvatool.design.run import run_design
     from dvatool.io.files import OutputOptions
 
-    config = load_or_exit(file)
+    config = load_or_exit(file, strict=strict)
     result = guarded(lambda: run_design(config, str(file)), str(file))
     for w in result.warnings:
         warn(f"{file}: {w}")
     if out is not None:
         write_files(out, outputs(result, OutputOptions(plot_format=plot_format.value)))
-    output(DesignReport(result), format)
+    output(DesignReport(result), format, config=config)
     check_criteria(config, figures_of("design", result), str(file))

@@ -7,7 +7,7 @@ from typing import Annotated, Any
 
 import typer
 
-from dvatool.cli.common import FormatOption, guarded, info, load_or_exit, output
+from dvatool.cli.common import FormatOption, StrictOption, guarded, info, load_or_exit, output
 from dvatool.io.render import OutputFormat
 
 MaterialsOption = Annotated[
@@ -46,10 +46,11 @@ def materials(
         float, typer.Option("--temperature", help="Temperature of the G', η columns [°C].")
     ] = 20.0,
     format: FormatOption = OutputFormat.table,
+    strict: StrictOption = False,
 ) -> None:
     """List the materials library (shipped, --materials files, FILE's [materials])."""
     from dvatool.ring.report import MaterialsReport
 
-    config = load_or_exit(file) if file is not None else None
+    config = load_or_exit(file, strict=strict) if file is not None else None
     library = _library(config, list(materials or []), str(file or "materials"))
-    output(MaterialsReport(library, frequency, temperature), format)
+    output(MaterialsReport(library, frequency, temperature), format, config=config)

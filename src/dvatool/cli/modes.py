@@ -10,6 +10,7 @@ from dvatool.cli.common import (
     ConfigPath,
     FormatOption,
     OutOption,
+    StrictOption,
     guarded,
     load_or_exit,
     output,
@@ -25,6 +26,7 @@ def modes(
         int, typer.Option("--count", "-n", help="How many modes, from the rigid one (0: all).")
     ] = 6,
     out: OutOption = None,
+    strict: StrictOption = False,
 ) -> None:
     """Print the torsion modes of FILE: frequency, damping, modal inertia, shape and effective
     inertia at each station."""
@@ -33,8 +35,8 @@ def modes(
     from dvatool.design.run import build_model
     from dvatool.io.files import OutputOptions
 
-    config = load_or_exit(file)
+    config = load_or_exit(file, strict=strict)
     model = guarded(lambda: build_model(config), str(file))
     if out is not None:
         write_files(out, modes_outputs(model, OutputOptions(), count=count))
-    output(ModesReport(model, count=max(count, 0)), format)
+    output(ModesReport(model, count=max(count, 0)), format, config=config)

@@ -11,6 +11,7 @@ from dvatool.cli.common import (
     FormatOption,
     OutOption,
     PlotFormat,
+    StrictOption,
     guarded,
     load_or_exit,
     output,
@@ -29,6 +30,7 @@ def ring(
     plot_format: Annotated[
         PlotFormat, typer.Option("--plot-format", help="Format of the plots written with --out.")
     ] = PlotFormat.png,
+    strict: StrictOption = False,
 ) -> None:
     """Size the viscoelastic ring of every absorber with an [absorbers.ring] section of FILE.
 
@@ -45,12 +47,12 @@ def ring(
     from dvatool.ring.report import RingReport
     from dvatool.ring.run import run_rings
 
-    config = load_or_exit(file)
+    config = load_or_exit(file, strict=strict)
     library = _library(config, list(materials or []), str(file))
     result = guarded(lambda: run_rings(config, library, str(file)), str(file))
     for w in result.warnings:
         warn(f"{file}: {w}")
     if out is not None:
         write_files(out, outputs(result, OutputOptions(plot_format=plot_format.value)))
-    output(RingReport(result), format)
+    output(RingReport(result), format, config=config)
     check_criteria(config, figures_of("ring", result), str(file))

@@ -14,6 +14,7 @@ from dvatool.cli.common import (
     FormatOption,
     OutOption,
     PlotFormat,
+    StrictOption,
     fail_input,
     guarded,
     info,
@@ -155,6 +156,7 @@ def sensitivity(
     plot_format: Annotated[
         PlotFormat, typer.Option("--plot-format", help="Format of the plot written with --out.")
     ] = PlotFormat.png,
+    strict: StrictOption = False,
 ) -> None:
     """Mistuning of a designed absorber: how its attenuation changes when one or two
     parameters change (a sweep, a map), or over scattered wheelsets (Monte Carlo).
@@ -167,7 +169,7 @@ def sensitivity(
     from dvatool.sensitivity.report import MonteCarloReport, SweepReport
     from dvatool.sensitivity.run import default_workers
 
-    config = load_or_exit(file)
+    config = load_or_exit(file, strict=strict)
     name = str(file)
     params = _parameters(parameter or [], range_ or [], points, monte_carlo)
     spec = config.sensitivity
@@ -186,7 +188,7 @@ def sensitivity(
         report = MonteCarloReport(result, console=format is OutputFormat.table)
     if out is not None:
         write_files(out, outputs(result, OutputOptions(plot_format=plot_format.value)))
-    output(report, format)
+    output(report, format, config=config)
     if monte_carlo is not None:
         from dvatool.cli.verdicts import check_criteria
         from dvatool.criteria import figures_of

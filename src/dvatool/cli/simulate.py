@@ -10,7 +10,16 @@ from typing import Annotated
 
 import typer
 
-from dvatool.cli.common import guarded, info, load_or_exit, output, stderr, warn, write_files
+from dvatool.cli.common import (
+    StrictOption,
+    guarded,
+    info,
+    load_or_exit,
+    output,
+    stderr,
+    warn,
+    write_files,
+)
 from dvatool.io.render import OutputFormat
 
 
@@ -48,6 +57,7 @@ def simulate(
             "--progress/--no-progress", help="Progress bar on stderr (default: if a tty)."
         ),
     ] = None,
+    strict: StrictOption = False,
 ) -> None:
     """Simulate the roller rig of FILE (seed §5.2-5.4) without and with the absorbers.
 
@@ -60,7 +70,7 @@ def simulate(
     from dvatool.simulate.report import SimulateReport
     from dvatool.simulate.run import rig_setup, run_cases
 
-    config = load_or_exit(file)
+    config = load_or_exit(file, strict=strict)
     setup = guarded(lambda: rig_setup(config, str(file)), str(file))
     for w in setup.warnings:
         warn(f"{file}: {w}")
@@ -99,4 +109,4 @@ def simulate(
 
         write_files(out, outputs(report, OutputOptions(), history=history.value))
     info(f"simulated {sum(c.history.steps for c in cases)} steps in {report.wall_time:.2f} s")
-    output(report, format)
+    output(report, format, config=config)

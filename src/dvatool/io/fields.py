@@ -9,6 +9,7 @@ types built on them.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Annotated, Any
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict
@@ -127,16 +128,37 @@ def as_element_count(value: Any) -> int:
     return value
 
 
+@dataclass(frozen=True)
+class JsonBounds:
+    """The bounds of a field type in its JSON Schema (``dvatool schema``); the check itself is
+    the type's ``as_*`` function."""
+
+    bounds: tuple[tuple[str, float], ...]
+
+    def __get_pydantic_json_schema__(self, core_schema: Any, handler: Any) -> dict[str, Any]:
+        schema = dict(handler(core_schema))
+        schema.update(self.bounds)
+        return schema
+
+
+def _bounds(**bounds: float) -> JsonBounds:
+    return JsonBounds(tuple(bounds.items()))
+
+
 Number = Annotated[float, BeforeValidator(as_number)]
-ElementCount = Annotated[int, BeforeValidator(as_element_count)]
-Positive = Annotated[float, BeforeValidator(as_positive)]
-NonNegative = Annotated[float, BeforeValidator(as_non_negative)]
-DampingRatio = Annotated[float, BeforeValidator(as_damping_ratio)]
+ElementCount = Annotated[
+    int, BeforeValidator(as_element_count), _bounds(minimum=1, maximum=MAX_ELEMENTS)
+]
+Positive = Annotated[float, BeforeValidator(as_positive), _bounds(exclusiveMinimum=0)]
+NonNegative = Annotated[float, BeforeValidator(as_non_negative), _bounds(minimum=0)]
+DampingRatio = Annotated[
+    float, BeforeValidator(as_damping_ratio), _bounds(minimum=0, exclusiveMaximum=1)
+]
 Whole = Annotated[int, BeforeValidator(as_whole)]
-PositiveInt = Annotated[int, BeforeValidator(as_positive_int)]
+PositiveInt = Annotated[int, BeforeValidator(as_positive_int), _bounds(minimum=1)]
 Text = Annotated[str, BeforeValidator(as_text)]
 Boolean = Annotated[bool, BeforeValidator(as_boolean)]
-Fraction = Annotated[float, BeforeValidator(as_fraction)]
+Fraction = Annotated[float, BeforeValidator(as_fraction), _bounds(minimum=0, maximum=1)]
 
 
 class Section(BaseModel):
