@@ -95,20 +95,65 @@ def tables_to_csv(tables: Sequence[Table]) -> str:
 
 
 def print_tables(tables: Sequence[Table], console: Any) -> None:
+    """Each table as wide as the console allows: headers wrap at spaces, values never break;
+    a table whose values cannot fit side by side is printed one row at a time (header: value)."""
     from rich.table import Table as RichTable
     from rich.text import Text
 
     for t in tables:
         rich_table = RichTable(title=Text(t.title), title_justify="left", header_style="bold")
-        for c in t.columns:
+        natural, least = _widths(t)
+        fixed = _table_width(natural) > console.width  # then headers wrap at spaces
+        for c, width in zip(t.columns, least, strict=True):
             rich_table.add_column(
-                Text(c.header), justify="left" if c.fmt == "s" else "right", no_wrap=True
+                Text(c.header),
+                justify="left" if c.fmt == "s" else "right",
+                width=width if fixed else None,
             )
         for row in t.rows:
             rich_table.add_row(*[Text(_cell(row.get(c.key), c.fmt)) for c in t.columns])
-        console.print(rich_table)
+        if _table_width(least) <= console.width or not t.rows:
+            console.print(rich_table)
+        else:
+            _print_rows(t, console)
         for note in t.notes:
             console.print(Text(note))
+
+
+def _widths(t: Table) -> tuple[list[int], list[int]]:
+    """Each column's width with its header on one line, and with the header wrapped at spaces
+    (values are never broken). [characters]"""
+    from rich.cells import cell_len
+
+    natural, least = [], []
+    for c in t.columns:
+        values = max((cell_len(_cell(row.get(c.key), c.fmt)) for row in t.rows), default=0)
+        natural.append(max(cell_len(c.header), values))
+        least.append(max(max((cell_len(w) for w in c.header.split()), default=0), values))
+    return natural, least
+
+
+def _table_width(widths: list[int]) -> int:
+    """A rich table's width: one space each side of every column, and the borders. [chars]"""
+    return sum(widths) + 3 * len(widths) + 1
+
+
+def _print_rows(t: Table, console: Any) -> None:
+    """A table too wide for the console: one two-column block (header, value) per row."""
+    from rich.table import Table as RichTable
+    from rich.text import Text
+
+    for i, row in enumerate(t.rows):
+        block = RichTable(
+            title=Text(f"{t.title} ({i + 1} of {len(t.rows)})"),
+            title_justify="left",
+            show_header=False,
+        )
+        block.add_column(style="bold")
+        block.add_column(justify="right")
+        for c in t.columns:
+            block.add_row(Text(c.header), Text(_cell(row.get(c.key), c.fmt)))
+        console.print(block)
 
 
 def emit(result: Any, fmt: OutputFormat, console: Any, write: Callable[[str], None]) -> None:
