@@ -89,9 +89,6 @@ PLAUSIBLE_RANGES: tuple[Plausible, ...] = (
     Plausible(
         "wheelset.stations[].inertia", 1e-5, 2000.0, "kg m²", "a station inertia", _INERTIA, True
     ),
-    Plausible(
-        "wheelset.modes[].frequency", 5.0, 5000.0, "Hz", "a torsion frequency", (RAD_S,), True
-    ),
     Plausible("wheelset.modes[].damping_ratio", 0.0, 0.2, "-", "a modal damping ratio", (PERCENT,)),
     Plausible("wheelset.damping.ratio", 0.0, 0.2, "-", "a modal damping ratio", (PERCENT,)),
     Plausible("wheelset.damping.ratios[]", 0.0, 0.2, "-", "a modal damping ratio", (PERCENT,)),
@@ -123,8 +120,13 @@ PLAUSIBLE_RANGES: tuple[Plausible, ...] = (
     Plausible("rig.rolling_radii[]", 0.04, 0.7, "m", "a rolling radius", (MM, CM)),
 )
 
-# The effective inertia mu / max(phi)² of a mode given as modal data (seed §3.2): the modal
-# inertia alone depends on how the shape is normalised.
+# Modal data: the first torsion frequency and the effective inertia mu / max(phi)² (seed §3.2;
+# the modal inertia alone depends on how the shape is normalised) of the rigid-body mode (the
+# whole wheelset) and of mode 1. Higher modes are left alone: the high modes of a finite-element
+# line (``dvatool modes --format toml``) reach kHz and barely move the stations.
+FIRST_TORSION = Plausible(
+    "wheelset.modes[].frequency", 5.0, 2000.0, "Hz", "a first torsion frequency", (RAD_S,)
+)
 EFFECTIVE_INERTIA = Plausible(
     "wheelset.modes[].modal_inertia", 1e-5, 5000.0, "kg m²", "an effective inertia", _INERTIA
 )
@@ -205,14 +207,20 @@ def plausibility_warnings(config: Config) -> list[str]:
                 if line is not None:
                     out.append(line)
                 break
-    for i, mode in enumerate(config.wheelset.modes or []):
+    modes = list(enumerate(config.wheelset.modes or []))
+    torsional = sorted((m.frequency, i) for i, m in modes if m.frequency > 0.0)
+    first = torsional[0][1] if torsional else None
+    for i, mode in modes:
+        if i != first and mode.frequency != 0.0:
+            continue
+        if i == first:
+            line = check_value(FIRST_TORSION, f"wheelset.modes[{i}].frequency", mode.frequency)
+            if line is not None:
+                out.append(line)
         peak = max((abs(v) for v in mode.shape.values()), default=0.0)
         if peak > 0.0:
-            line = check_value(
-                EFFECTIVE_INERTIA,
-                f"wheelset.modes[{i}].modal_inertia",
-                mode.modal_inertia / peak**2,
-            )
+            where = f"wheelset.modes[{i}].modal_inertia"
+            line = check_value(EFFECTIVE_INERTIA, where, mode.modal_inertia / peak**2)
             if line is not None:
                 out.append(line.replace("got", "effective inertia μ/max(φ)² =", 1))
     return out

@@ -2,14 +2,16 @@
 
 from __future__ import annotations
 
+import sys
+from enum import StrEnum
 from typing import Annotated
 
 import typer
 
 from dvatool.cli.common import (
     ConfigPath,
-    FormatOption,
     OutOption,
+    PlotFormat,
     StrictOption,
     guarded,
     load_or_exit,
@@ -18,25 +20,76 @@ from dvatool.cli.common import (
 )
 from dvatool.io.render import OutputFormat
 
+TABLE_COUNT = 6  # modes in a table or CSV on stdout without --count
+
+
+class ModesFormat(StrEnum):
+    table = "table"
+    json = "json"
+    csv = "csv"
+    toml = "toml"
+
 
 def modes(
     file: ConfigPath,
-    format: FormatOption = OutputFormat.table,
+    format: Annotated[
+        ModesFormat,
+        typer.Option(
+            "--format",
+            "-f",
+            help="Output on stdout; toml: a [wheelset] of [[wheelset.modes]] that dvatool "
+            "design reads as it is.",
+            case_sensitive=False,
+        ),
+    ] = ModesFormat.table,
     count: Annotated[
-        int, typer.Option("--count", "-n", help="How many modes, from the rigid one (0: all).")
-    ] = 6,
+        int | None,
+        typer.Option(
+            "--count",
+            "-n",
+            help=f"How many modes, from the rigid one (0: all) [default: {TABLE_COUNT} in a "
+            "table or CSV, all in JSON, TOML and --out files].",
+            show_default=False,
+        ),
+    ] = None,
+    max_frequency: Annotated[
+        float | None,
+        typer.Option("--max-frequency", help="Only the modes up to this frequency [Hz]."),
+    ] = None,
     out: OutOption = None,
+    plot_format: Annotated[
+        PlotFormat, typer.Option("--plot-format", help="Format of the plot written with --out.")
+    ] = PlotFormat.png,
     strict: StrictOption = False,
 ) -> None:
     """Print the torsion modes of FILE: frequency, damping, modal inertia, shape and effective
-    inertia at each station."""
+    inertia at each station.
+
+    --out DIR writes modes.json, modes.csv, shapes.csv and mode_shapes.png (amplitude per
+    station for each mode, stations in axle order).
+    """
     from dvatool.design.outputs import modes_outputs
     from dvatool.design.report import ModesReport
     from dvatool.design.run import build_model
     from dvatool.io.files import OutputOptions
+    from dvatool.model.schema import axle_positions
 
     config = load_or_exit(file, strict=strict)
     model = guarded(lambda: build_model(config), str(file))
     if out is not None:
-        write_files(out, modes_outputs(model, OutputOptions(), count=count))
-    output(ModesReport(model, count=max(count, 0)), format, config=config)
+        positions = axle_positions(config.wheelset)
+        order = sorted(positions, key=positions.get) if positions else None
+        report = ModesReport(model, count=max(count or 0, 0), max_frequency_hz=max_frequency)
+        options = OutputOptions(plot_format=plot_format.value)
+        write_files(out, modes_outputs(report, options, stations=order, positions=positions))
+    shown = TABLE_COUNT if format in (ModesFormat.table, ModesFormat.csv) else 0
+    report = ModesReport(
+        model, count=max(shown if count is None else count, 0), max_frequency_hz=max_frequency
+    )
+    if format is ModesFormat.toml:
+        text = report.to_toml(
+            response_station=config.wheelset.response_station, source=f"{file} ({model.source})"
+        )
+        sys.stdout.write(text)
+        return
+    output(report, OutputFormat(format.value), config=config)

@@ -7,6 +7,7 @@ figures ``dvatool design`` contributes to ``[criteria]`` (:func:`design_figures`
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 from dvatool.criteria import figure_name, register_figures
@@ -16,7 +17,6 @@ from dvatool.io.render import report_files, tables_to_csv
 
 if TYPE_CHECKING:
     from dvatool.design.run import DesignResult
-    from dvatool.model.wheelset import TorsionModel
 
 
 def outputs(result: DesignResult, options: OutputOptions) -> dict[str, bytes]:
@@ -38,13 +38,22 @@ def outputs(result: DesignResult, options: OutputOptions) -> dict[str, bytes]:
 
 
 def modes_outputs(
-    model: TorsionModel, options: OutputOptions, *, count: int = 0
+    report: ModesReport,
+    options: OutputOptions,
+    *,
+    stations: Sequence[str] | None = None,
+    positions: Mapping[str, float] | None = None,
 ) -> dict[str, bytes]:
-    """``modes.json``, ``modes.csv`` and ``shapes.csv`` of the first ``count`` modes (0: all).
+    """``modes.json``, ``modes.csv``, ``shapes.csv`` and, with plots, ``mode_shapes.<fmt>``
+    (amplitude per station for each mode; ``stations`` in axle order at ``positions`` [m])."""
+    files = report_files(report, "modes")
+    if options.plots:
+        from dvatool.model.plots import plot_mode_shapes
 
-    ``options`` is accepted for the common signature; ``dvatool modes`` draws no figure.
-    """
-    return report_files(ModesReport(model, count=max(count, 0)), "modes")
+        order = list(stations) if stations is not None else list(report.model.stations)
+        figure = plot_mode_shapes(report.records(), order, positions=positions)
+        files[f"mode_shapes.{options.plot_format}"] = figure_bytes(figure, options.plot_format)
+    return files
 
 
 def design_figures(result: DesignResult) -> dict[str, float]:

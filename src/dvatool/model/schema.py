@@ -76,6 +76,33 @@ def config_stations(config: Config) -> list[str]:
     return names
 
 
+def axle_positions(ws: WheelsetSpec) -> dict[str, float] | None:
+    """Axial position of each station [m] along a shaft line that is one chain of shafts,
+    from the end station met first in file order; None for modal data or a branched line."""
+    if ws.stations is None or not ws.shafts:
+        return None
+    links: dict[str, list[tuple[str, float]]] = {s.name: [] for s in ws.stations}
+    for shaft in ws.shafts:
+        a, b = shaft.between
+        links[a].append((b, shaft.length))
+        links[b].append((a, shaft.length))
+    if any(len(v) > 2 for v in links.values()):
+        return None
+    ends = [name for name, v in links.items() if len(v) == 1]
+    if not ends:
+        return None
+    positions = {ends[0]: 0.0}
+    here = ends[0]
+    while True:
+        step = [(n, length) for n, length in links[here] if n not in positions]
+        if not step:
+            break
+        nxt, length = step[0]
+        positions[nxt] = positions[here] + length
+        here = nxt
+    return positions if len(positions) == len(links) else None
+
+
 def default_response_station(stations: list[str]) -> str:
     """The first station whose name starts with "wheel", else the first station."""
     for name in stations:
@@ -210,6 +237,17 @@ def shaft_line_problems(ws: WheelsetSpec) -> list[Problem]:
     return out
 
 
+RIGID_SHAPE_RTOL = 1e-6  # -, relative: a rigid-body shape's amplitudes are equal to this
+
+
+def rigid_shape_equal(values: list[float]) -> bool:
+    """Whether a rigid-body shape's amplitudes are equal: max |v - v_0| <= 1e-6 max |v|."""
+    if not values:
+        return True
+    scale = max(abs(v) for v in values)
+    return max(abs(v - values[0]) for v in values) <= RIGID_SHAPE_RTOL * scale
+
+
 def modal_problems(ws: WheelsetSpec) -> list[Problem]:
     """Modal-data rules: one rigid-body mode at most, every station in every shape, damping."""
     out: list[Problem] = []
@@ -244,12 +282,14 @@ def modal_problems(ws: WheelsetSpec) -> list[Problem]:
             out.append(Problem(f"wheelset.modes[{i}].shape", "all amplitudes are 0"))
         if mode.frequency > 0.0 and mode.damping_ratio is None:
             out.append(Problem(f"wheelset.modes[{i}].damping_ratio", "missing required key"))
-        if mode.frequency == 0.0 and len(set(mode.shape.values())) > 1:
+        if mode.frequency == 0.0 and not rigid_shape_equal(list(mode.shape.values())):
             out.append(
                 Problem(
                     f"wheelset.modes[{i}].shape",
                     "a rigid-body mode (frequency 0) turns every station alike: amplitudes "
-                    f"must be equal (got {', '.join(show_value(v) for v in mode.shape.values())})",
+                    f"must be equal to a relative {RIGID_SHAPE_RTOL:g} "
+                    f"(got {', '.join(show_value(v) for v in mode.shape.values())}); write the "
+                    "same amplitude at every station, e.g. 1.0",
                 )
             )
     freqs = sorted(m.frequency for m in modes if m.frequency > 0)
