@@ -156,8 +156,15 @@ class SweepReport:
                 notes.append(f">= {s.threshold_db:g} dB {label}: not even at the design point")
                 continue
             unit = " (factor)" if p.relative else (f" {p.unit}" if p.unit else "")
-            lo_s = "below the sweep" if lo is None else f"{lo:.4g}"
-            hi_s = "above the sweep" if hi is None else f"{hi:.4g}"
+            first, last = min(pay["values"]), max(pay["values"])
+            if lo is None and hi is None:
+                notes.append(
+                    f">= {s.threshold_db:g} dB {label}: over the whole sweep "
+                    f"({first:.4g} to {last:.4g}{unit})"
+                )
+                continue
+            lo_s = f"below {first:.4g}" if lo is None else f"{lo:.4g}"
+            hi_s = f"above {last:.4g}" if hi is None else f"{hi:.4g}"
             notes.append(f">= {s.threshold_db:g} dB {label}: from {lo_s} to {hi_s}{unit}")
         title = f"Sensitivity to {p.label} (mode {s.study.mode}, response at {s.study.station})"
         return Table(title, cols, rows, name="sweep", notes=notes)
