@@ -70,9 +70,7 @@ def plot_receptance(result: DesignResult, points: int = 3000) -> Figure:
         a.set_xlabel("frequency [Hz]")
         a.set_ylabel("|R_xx| [dB re 1 m/N]")
         a.grid(True, which="both", alpha=0.3)
-    if n_zoom:
-        axes[-1].legend(loc="lower left", fontsize=8)
-    ax.legend(loc="lower left")
+    ax.legend(loc="lower left")  # the zooms draw the same lines: no legend over their dips
     title = result.name or "wheelset"
     ax.set_title(
         f"{title}: rolling-direction receptance at {result.station} "
