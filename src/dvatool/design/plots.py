@@ -137,17 +137,20 @@ def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
         ]
         if robust:
             delta = robust[0].frequency_scatter
-            for s in (1 - delta, 1 + delta):
+            # the two hosts of the scatter drawn apart: lower dash-dot, higher dotted
+            for s, style, colour in (
+                (1 - delta, "-.", "tab:orange"),
+                (1 + delta, ":", "tab:purple"),
+            ):
                 model = scaled_model(result.model, s)
                 r = rolling_receptance_with(model, w, result.station, result.absorbers)
                 ax.semilogx(
                     f,
                     db(r),
-                    "-",
-                    color="tab:red",
-                    lw=0.8,
-                    alpha=0.45,
-                    label=f"optimised, host frequencies x {s:g}",
+                    style,
+                    color=colour,
+                    lw=1.1,
+                    label=f"optimised, host frequencies × {s:g}",
                 )
         methods = ", ".join(sorted({a.method for a in result.absorbers if a.mode == mode.mode}))
         ax.set_title(f"mode {mode.mode} ({methods}): {mode.attenuation_db:.2f} dB", fontsize=10)
@@ -155,7 +158,19 @@ def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
         ax.set_xlabel("frequency [Hz]")
         ax.set_ylabel("|R_xx| [dB re 1 m/N]")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(loc="lower left", fontsize=7)
+    # one legend for every panel, below them, where it covers no curve
+    entries: dict[str, object] = {}
+    for ax in axes:
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            entries.setdefault(label, handle)
+    fig.legend(
+        list(entries.values()),
+        list(entries),
+        loc="outside lower center",
+        ncol=min(len(entries), 3 if len(axes) > 1 else 2),
+        fontsize=8,
+        frameon=False,
+    )
     fig.suptitle(
         f"{result.name or 'wheelset'}\noptimised absorbers, receptance at {result.station}",
         fontsize=10,
