@@ -19,14 +19,15 @@ METAL = "#8fa8c8"
 AXLE = "0.82"
 
 
-def _dimension(ax, p0, p1, text, *, offset=(0, 0), ha="center", va="center", fontsize=8):
+def _dimension(ax, p0, p1, text, *, offset=(0, 0), ha="center", va="center", fontsize=8, at=0.5):
+    """A dimension arrow from p0 to p1, its text at fraction ``at`` of the way (plus offset)."""
     ax.annotate(
         "",
         xy=p1,
         xytext=p0,
         arrowprops={"arrowstyle": "<->", "lw": 0.8, "color": "k", "shrinkA": 0, "shrinkB": 0},
     )
-    mid = ((p0[0] + p1[0]) / 2, (p0[1] + p1[1]) / 2)
+    mid = (p0[0] + at * (p1[0] - p0[0]), p0[1] + at * (p1[1] - p0[1]))
     ax.annotate(
         text,
         mid,
@@ -49,10 +50,17 @@ def plot_ring_section(design: RingDesign) -> Figure:
     mm = 1e3
     ri, ro, big, length = mm * g.axle_radius, mm * g.ring_bore, mm * g.outer_radius, mm * g.width
     rmax, lmax = mm * spec.max_outer_radius, mm * spec.max_width
-    fig, (ax, end) = plt.subplots(
-        1, 2, figsize=(10.5, 5.2), layout="constrained", gridspec_kw={"width_ratios": [1.45, 1]}
-    )
     z0, z1 = -0.6 * length, 1.6 * length
+    y0, y1 = -1.3 * max(big, 0.6 * rmax), 1.12 * rmax
+    # panel widths in proportion to their data (both drawn to the same mm scale): no gap
+    left = (z1 - z0) / (y1 - y0)
+    fig, (ax, end) = plt.subplots(
+        1,
+        2,
+        figsize=(1.6 + 5.0 * (left + 1.0), 5.4),
+        layout="constrained",
+        gridspec_kw={"width_ratios": [left, 1.0]},
+    )
     # axle (cut), elastomer, rings, mirrored about the axis
     ax.add_patch(Rectangle((z0, -ri), z1 - z0, 2 * ri, fc=AXLE, ec="0.4", hatch="//", lw=0.8))
     for sign in (1, -1):
@@ -75,16 +83,26 @@ def plot_ring_section(design: RingDesign) -> Figure:
     _dimension(
         ax, (z0 + 0.15 * length, 0), (z0 + 0.15 * length, ri), f"r_i = {ri:.1f}", offset=(22, 0)
     )
-    _dimension(ax, (1.25 * length, 0), (1.25 * length, big), f"R = {big:.2f}", offset=(24, 0))
+    # R's text between the axle's outline and the ring's outer radius, clear of both
+    _dimension(
+        ax,
+        (1.25 * length, 0),
+        (1.25 * length, big),
+        f"R = {big:.2f}",
+        offset=(4, 0),
+        ha="left",
+        at=0.5 * (1.0 + ri / big),
+    )
     _dimension(
         ax, (0, -big - 0.12 * big), (length, -big - 0.12 * big), f"L = {length:.2f}", offset=(0, -9)
     )
     ax.annotate(
         f"h = {mm * g.layer_thickness:.3f} mm\n{spec.material}",
         (0.5 * length, 0.5 * (ri + ro)),
-        xytext=(-0.45 * length, 0.55 * (ri + big)),
+        xytext=(z0 + 0.04 * length, 0.5 * (ri + rmax)),  # inside the axes: no tick label hidden
         fontsize=8,
-        ha="center",
+        ha="left",
+        va="center",
         arrowprops={"arrowstyle": "->", "lw": 0.8},
         bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": ELASTOMER},
     )
@@ -99,7 +117,7 @@ def plot_ring_section(design: RingDesign) -> Figure:
     )
     ax.text(z0 + 0.02 * length, -0.5 * ri, "axle", fontsize=8, va="center")
     ax.set_xlim(z0, z1)
-    ax.set_ylim(-1.3 * max(big, 0.6 * rmax), 1.12 * rmax)
+    ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
     ax.set_xlabel("axial position z [mm]")
     ax.set_ylabel("radius r [mm]")
@@ -163,11 +181,15 @@ def plot_attenuation_vs_temperature(result: RingResult) -> Figure:
             label=f"equal-peak ideal, mode {d.absorber.mode}",
         )
         w = d.worst_case
+        # below the worst point, on the side away from the rest of the curve: not crossed by it
+        inward = 1 if w.temperature <= 0.5 * (t[0] + t[-1]) else -1
         top.annotate(
             f"worst {w.attenuation_db:.1f} dB at {w.temperature:g} °C",
             (w.temperature, w.attenuation_db),
-            xytext=(6, 6),
+            xytext=(6 * inward, -8),
             textcoords="offset points",
+            ha="left" if inward > 0 else "right",
+            va="top",
             fontsize=8,
             color=color,
         )
@@ -207,14 +229,27 @@ def plot_attenuation_vs_temperature(result: RingResult) -> Figure:
         color="tab:blue",
     )
     top.set_ylabel("attenuation [dB]")
-    top.set_ylim(bottom=0)
-    top.legend(fontsize=8, loc="lower right")
+    low = (
+        min(min(p.attenuation_db for p in d.sweep) for d in result.designs) if result.designs else 0
+    )
+    top.set_ylim(bottom=min(0.0, low - 3.0))
     top.set_title(f"{result.name or 'wheelset'}: realised ring(s) over temperature", fontsize=10)
     bottom.set_xlabel("temperature [°C]")
     bottom.set_ylabel("absorber tuning f_a [Hz]")
     eta_ax.set_ylabel("loss factor η [-]")
     eta_ax.set_ylim(bottom=0)
-    lines = bottom.get_legend_handles_labels()
-    lines2 = eta_ax.get_legend_handles_labels()
-    bottom.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=8, loc="upper right")
+    # one legend below the panels, where it covers no curve; one entry per label (two rings of
+    # one material share their η curve, two rings of one mode their ideal)
+    entries: dict[str, object] = {}
+    for a in (top, bottom, eta_ax):
+        for handle, label in zip(*a.get_legend_handles_labels(), strict=True):
+            entries.setdefault(label, handle)
+    fig.legend(
+        list(entries.values()),
+        list(entries),
+        loc="outside lower center",
+        ncol=2,
+        fontsize=8,
+        frameon=False,
+    )
     return fig
