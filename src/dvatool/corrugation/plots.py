@@ -55,7 +55,7 @@ def plot_track_receptance(result: CorrugationResult) -> Figure:
     ax.semilogx(f, db(r1), ":", color="tab:red", lw=1.6, label="(b) with unsprung mass")
     _plain_log_ticks(ax)
     ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("|R_zz^rail| [dB re 1 m/N]")
+    ax.set_ylabel("rail vertical receptance |R_zz| [dB re 1 m/N]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="lower left", fontsize=8)
     ax.set_title(
@@ -84,7 +84,8 @@ def plot_contact_force(result: CorrugationResult) -> Figure:
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("ratio [-]")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(loc="lower left", fontsize=8)
+    # below the axes: inside, it covered the contact force at 10-13 Hz
+    fig.legend(loc="outside lower center", ncol=2, fontsize=8, frameon=False)
     ax.set_title(
         "Vertical contact force and wheel-rail displacement per unit roughness", fontsize=10
     )
@@ -115,11 +116,18 @@ def plot_growth(result: CorrugationResult) -> Figure:
     ax1.set_ylabel("|r² H_ww| [dB re 1 m/N]")
     ax1.set_title("(a) wheelset receptance in the longitudinal (rolling) direction", fontsize=10)
     ax1.legend(loc="upper right", fontsize=8)
+    # Re G in a scaled unit (10^n per passage) rather than matplotlib's detached offset text
+    peak = max(
+        (float(np.nanmax(np.abs(c.growth))) for c in (result.without, result.with_absorbers)),
+        default=0.0,
+    )
+    exponent = int(np.floor(np.log10(peak))) if np.isfinite(peak) and peak > 0 else 0
+    scale = 10.0**-exponent
     for label, s, style, color in (
         ("without absorber", result.without, ":", "0.25"),
         ("with absorber", result.with_absorbers, "-", "tab:red"),
     ):
-        ax2.plot(f, s.growth, style, color=color, lw=1.4, label=label)
+        ax2.plot(f, scale * s.growth, style, color=color, lw=1.4, label=label)
         if np.any(s.flags):
             ax2.plot(
                 f[s.flags],
@@ -130,20 +138,21 @@ def plot_growth(result: CorrugationResult) -> Figure:
                 label=f"{label}: roll-slip (linear model invalid)",
             )
         if np.isfinite(s.peak_growth):
-            ax2.plot([s.peak_frequency_hz], [s.peak_growth], "o", color=color, ms=4)
+            ax2.plot([s.peak_frequency_hz], [scale * s.peak_growth], "o", color=color, ms=4)
     ax2.axhline(0.0, color="0.5", lw=0.8)
     ax2.set_xlabel("frequency [Hz]")
-    ax2.set_ylabel("Re G [1/wheel passage]")
+    unit = "1" if exponent == 0 else f"$10^{{{exponent}}}$"
+    ax2.set_ylabel(f"Re G [{unit} per wheel passage]")
     ax2.set_title("(b) corrugation growth coefficient (seed Eq. 16)", fontsize=10)
     ax2.legend(loc="upper right", fontsize=8)
     top = ax1.twiny()
     top.set_xlim(ax1.get_xlim())
     lo, hi = ax1.get_xlim()
-    nice = np.array([0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0, 2.0, 5.0])
+    nice = np.array([0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0])
     ticks: list[float] = []
     for t in nice:  # from short to long wavelengths = high to low frequency
         x = v / t
-        if max(lo, 1e-9) < x < hi and (not ticks or v / ticks[-1] - x > 0.05 * (hi - lo)):
+        if max(lo, 1e-9) < x < hi and (not ticks or v / ticks[-1] - x > 0.08 * (hi - lo)):
             ticks.append(float(t))
     top.set_xticks([v / t for t in ticks], [f"{t:g}" for t in ticks])
     top.set_xlabel(f"wavelength [m] (V = {v:g} m/s)")
