@@ -166,8 +166,9 @@ def test_design_on_a_mutated_config_runs_or_says_where(tmp_path, case):
         return
     assert res.exit_code == 2, res.output
     assert res.stdout == ""
-    lines = check_stderr_lines(res.stderr, file, (f"error: {file}: ",))
-    assert lines
+    # an implausible value (a likely unit slip) is a warning line before the errors
+    lines = check_stderr_lines(res.stderr, file, (f"error: {file}: ", f"warning: {file}: "))
+    assert any(line.startswith("error: ") for line in lines)
     if kind in NAMES_THE_PATH and not any(k in path for k in FREE_KEYS):
         assert f" {key_path(path)}: " in res.stderr, (key_path(path), res.stderr)
 

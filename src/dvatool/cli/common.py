@@ -58,9 +58,14 @@ def use_file_backend() -> None:
         matplotlib.use("Agg")
 
 
+PIPED_WIDTH = 200  # columns of tables written to a file or a pipe without COLUMNS
+
+
 def stdout_console() -> Console:
-    """The console of tables: as wide as the terminal (``COLUMNS`` when not a terminal)."""
-    return Console(highlight=False, soft_wrap=False)
+    """The console of tables: as wide as the terminal; written to a file or a pipe, ``COLUMNS``
+    if set, else :data:`PIPED_WIDTH` (a file has no width to follow: rows are not wrapped)."""
+    piped = not sys.stdout.isatty() and "COLUMNS" not in os.environ
+    return Console(highlight=False, soft_wrap=False, width=PIPED_WIDTH if piped else None)
 
 
 def warn(message: str) -> None:

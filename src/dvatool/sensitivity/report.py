@@ -156,11 +156,12 @@ class SweepReport:
                 notes.append(f">= {s.threshold_db:g} dB {label}: not even at the design point")
                 continue
             unit = " (factor)" if p.relative else (f" {p.unit}" if p.unit else "")
-            first, last = min(pay["values"]), max(pay["values"])
+            swept = pay["factors"] if p.relative else pay["values"]
+            first, last = min(swept), max(swept)
             if lo is None and hi is None:
                 notes.append(
-                    f">= {s.threshold_db:g} dB {label}: over the whole sweep "
-                    f"({first:.4g} to {last:.4g}{unit})"
+                    f">= {s.threshold_db:g} dB {label}: over the whole sweep, "
+                    f"{first:.4g} to {last:.4g}{unit}"
                 )
                 continue
             lo_s = f"below {first:.4g}" if lo is None else f"{lo:.4g}"
