@@ -74,7 +74,17 @@ def plot_receptance(result: DesignResult, points: int = 3000) -> Figure:
         a.set_xlabel("frequency [Hz]")
         a.set_ylabel("|R_xx| [dB re 1 m/N]")
         a.grid(True, which="both", alpha=0.3)
-    ax.legend(loc="lower left")  # the zooms draw the same lines: no legend over their dips
+    # the zooms draw the same lines and their marks: one legend for the figure, below the
+    # panels, where it covers no curve (no dip, no mode label)
+    handles, labels = ax.get_legend_handles_labels()
+    seen = set(labels)
+    for zoom in axes[1:]:
+        for handle, label in zip(*zoom.get_legend_handles_labels(), strict=True):
+            if label not in seen:
+                seen.add(label)
+                handles.append(handle)
+                labels.append(label + " (zooms)" if label == "attenuation band" else label)
+    fig.legend(handles, labels, loc="outside lower center", fontsize=8, ncols=3, frameon=False)
     title = result.name or "wheelset"
     ax.set_title(
         f"{title}: rolling-direction receptance at {result.station} "
