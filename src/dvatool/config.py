@@ -28,6 +28,11 @@ from dvatool.io.fields import Section, Text
 from dvatool.io.problems import ConfigError, Problem, problems_from_validation
 from dvatool.io.toml import read_toml
 from dvatool.materials.schema import MaterialSpec, material_problems
+from dvatool.measurements.schema import (
+    MeasurementSpec,
+    measurement_problems,
+    measurement_stations,
+)
 from dvatool.model.schema import (
     WheelsetSpec,
     config_stations,
@@ -58,11 +63,28 @@ class Config(Section):
     design: DesignSpec = DesignSpec()
     criteria: CriteriaSpec | None = None
     sensitivity: SensitivitySpec | None = None
+    measurements: list[MeasurementSpec] = []
 
 
-def semantic_problems(config: Config) -> list[Problem]:
-    """Rules that involve more than one key (all of them, collected, in a fixed order)."""
+def semantic_problems(config: Config, *, need_model: bool = True) -> list[Problem]:
+    """Rules that involve more than one key (all of them, collected, in a fixed order).
+
+    ``need_model=False`` (``dvatool identify``) accepts a ``[wheelset]`` without modes or
+    shaft line when the config has ``[[measurements]]``: its stations are the ones the
+    measurements and absorbers name, and the absorbers' design keys are not checked.
+    """
     description = wheelset_description_problems(config.wheelset)
+    ws = config.wheelset
+    if description and ws.modes is None and ws.stations is None and config.measurements:
+        if not need_model:
+            return measurement_problems(config, measurement_stations(config))
+        return [
+            Problem(
+                "wheelset",
+                f"{description[0].message}; a config with only [[measurements]] is for "
+                "`dvatool identify` (its --write-config gives the modes)",
+            )
+        ]
     if description:
         return description  # without one description of the wheelset there are no stations
     stations = config_stations(config)
@@ -74,21 +96,25 @@ def semantic_problems(config: Config) -> list[Problem]:
         *ring_problems(config),
         *criteria_problems(config),
         *sensitivity_problems(config),
+        *measurement_problems(config, stations),
     ]
 
 
-def parse_config(data: dict[str, Any], file: str = "<config>") -> Config:
-    """Validate a parsed document: schema first, then the cross-key rules."""
+def parse_config(
+    data: dict[str, Any], file: str = "<config>", *, need_model: bool = True
+) -> Config:
+    """Validate a parsed document: schema first, then the cross-key rules
+    (``need_model``: see :func:`semantic_problems`)."""
     try:
         config = Config.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(file, problems_from_validation(exc, Config)) from None
-    problems = semantic_problems(config)
+    problems = semantic_problems(config, need_model=need_model)
     if problems:
         raise ConfigError(file, problems)
     return config
 
 
-def load_config(path: str | Path) -> Config:
+def load_config(path: str | Path, *, need_model: bool = True) -> Config:
     """Read and validate a dvatool input file. Raises :class:`ConfigError` on bad input."""
-    return parse_config(read_toml(path), str(path))
+    return parse_config(read_toml(path), str(path), need_model=need_model)

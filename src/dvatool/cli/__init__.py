@@ -12,6 +12,7 @@ from dvatool import __version__
 from dvatool.cli import batch as _batch
 from dvatool.cli import corrugation as _corrugation
 from dvatool.cli import design as _design
+from dvatool.cli import identify as _identify
 from dvatool.cli import materials as _materials
 from dvatool.cli import modes as _modes
 from dvatool.cli import ring as _ring
@@ -55,6 +56,7 @@ app.command()(_sensitivity.sensitivity)
 app.command()(_scale.scale)
 app.command()(_corrugation.corrugation)
 app.command()(_batch.batch)
+app.command()(_identify.identify)
 
 
 def main() -> None:

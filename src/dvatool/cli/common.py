@@ -76,9 +76,9 @@ def _escape(text: str) -> str:
     return escape(text)
 
 
-def load_or_exit(path: Path) -> Config:
+def load_or_exit(path: Path, *, need_model: bool = True) -> Config:
     try:
-        return load_config(path)
+        return load_config(path, need_model=need_model)
     except ConfigError as exc:
         fail_input(exc.lines())
 

@@ -1,0 +1,82 @@
+"""``dvatool identify``: host modes and fitted absorbers from measured receptances."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from dvatool.cli.common import (
+    ConfigPath,
+    FormatOption,
+    OutOption,
+    PlotFormat,
+    fail_input,
+    guarded,
+    info,
+    load_or_exit,
+    output,
+    warn,
+    write_files,
+)
+from dvatool.io.render import OutputFormat
+
+
+def identify(
+    file: ConfigPath,
+    format: FormatOption = OutputFormat.table,
+    out: OutOption = None,
+    modes: Annotated[
+        int | None,
+        typer.Option(
+            "--modes",
+            "-n",
+            min=1,
+            help="Number of modes to fit (default: chosen from the peaks by an information "
+            "criterion).",
+        ),
+    ] = None,
+    write_config: Annotated[
+        Path | None,
+        typer.Option(
+            "--write-config",
+            help="Write the identified wheelset (modal) and absorbers as a config for "
+            "`dvatool design`.",
+        ),
+    ] = None,
+    plot_format: Annotated[
+        PlotFormat, typer.Option("--plot-format", help="Format of the plot written with --out.")
+    ] = PlotFormat.png,
+) -> None:
+    """Identify the wheelset's modes and the fitted absorbers from the [[measurements]] of FILE.
+
+    From the measurement without absorbers: frequency, damping ratio and effective inertia at
+    the measured station of each mode in the band (with residual terms for the rest); from the
+    measurements with absorbers: each absorber's stiffness and damping (and inertia when not
+    given). Every value with its standard uncertainty; the fit's residual in dB rms. Exit 2 on
+    bad input or data that do not support the identification.
+    """
+    from dvatool.identify.config_out import identified_config_text
+    from dvatool.identify.outputs import outputs
+    from dvatool.identify.report import IdentifyReport
+    from dvatool.identify.run import run_identify
+    from dvatool.io.files import OutputOptions, atomic_write_text
+
+    config = load_or_exit(file, need_model=False)
+    if not config.measurements:
+        fail_input(
+            [f"{file}: measurements: identify needs [[measurements]] (docs/measurements.md)"]
+        )
+    result = guarded(lambda: run_identify(config, str(file), modes=modes), str(file))
+    for w in result.warnings:
+        warn(f"{file}: {w}")
+    if out is not None:
+        write_files(out, outputs(result, OutputOptions(plot_format=plot_format.value)))
+    if write_config is not None:
+        try:
+            atomic_write_text(write_config, identified_config_text(result, write_config))
+        except OSError as exc:
+            fail_input([f"{write_config}: cannot be written ({exc.strerror})"])
+        info(f"wrote {write_config}")
+    output(IdentifyReport(result), format)

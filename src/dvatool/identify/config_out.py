@@ -1,0 +1,107 @@
+"""``dvatool identify --write-config``: the identified host as a modal wheelset config.
+
+Each identified mode becomes a ``[[wheelset.modes]]`` entry with shape 1 at the measured station
+and its effective inertia as modal inertia (then mu / phi² there is the identified m, all that
+the equal-peak design needs, physics.md §2); a positive mass line L becomes the rigid-body mode
+(modal inertia 1/L). Each fitted absorber becomes a Den Hartog design with the inertia ratio
+that was built, and the measurements are kept, so that ``dvatool design`` on the file designs
+the optimum for the real wheelset and draws the measured curves beside it (docs/measurements.md).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+from dvatool.identify.run import IdentifyResult
+from dvatool.io.toml import toml_text
+
+
+def identified_document(result: IdentifyResult, out_path: str | Path) -> tuple[dict, list[str]]:
+    """The config document and its header comment lines."""
+    host = result.host
+    station = result.station
+    u = host.uncertainty()
+    modes: list[dict[str, Any]] = []
+    if host.lower_residual > 0:
+        modes.append(
+            {"frequency": 0.0, "modal_inertia": 1.0 / host.lower_residual, "shape": {station: 1.0}}
+        )
+    for k in range(host.n_modes):
+        modes.append(
+            {
+                "frequency": float(host.frequency_hz[k]),
+                "damping_ratio": float(host.damping_ratio[k]),
+                "modal_inertia": float(host.effective_inertia[k]),
+                "shape": {station: 1.0},
+            }
+        )
+    header = [
+        f"Identified by `dvatool identify {result.config_file}` from the driving-point "
+        f'measurement "{result.without.name}" at "{station}".',
+        "Each mode: shape 1 at the measured station, modal inertia = the identified effective",
+        "inertia there (shapes elsewhere cannot be identified from one driving point).",
+    ]
+    header += [
+        f"mode {k + 1}: f = {host.frequency_hz[k]:.6g} +- {u[k, 0]:.2g} Hz, zeta = "
+        f"{host.damping_ratio[k]:.5g} +- {u[k, 1]:.2g}, m = {host.effective_inertia[k]:.6g} +- "
+        f"{u[k, 2]:.2g} kg m^2"
+        for k in range(host.n_modes)
+    ]
+    if host.lower_residual > 0:
+        header.append(
+            f"rigid-body mode: modal inertia 1/L from the mass line (L = {host.lower_residual:.5g}"
+            " 1/(kg m^2)); the upper residual (modes above the band) is not included"
+        )
+    else:
+        header.append("no rigid-body mode: the mass line L came out <= 0; residuals not included")
+    absorbers: list[dict[str, Any]] = []
+    fit = result.absorber_fit
+    for a in result.absorbers:
+        i = a.index
+        m = float(host.effective_inertia[a.mode - 1])
+        absorbers.append(
+            {
+                "name": a.name,
+                "mode": a.mode,
+                "station": a.station,
+                "method": "den-hartog",
+                "inertia_ratio": float(fit.inertia[i]) / m if fit is not None else 0.0,
+            }
+        )
+        if fit is not None:
+            header.append(
+                f"{a.name} as fitted: inertia = {fit.inertia[i]:.6g}, stiffness = "
+                f"{fit.stiffness[i]:.6g}, damping = {fit.damping[i]:.6g}; to evaluate it instead "
+                'of designing, write method = "given" with these three keys'
+            )
+    out_dir = Path(out_path).resolve().parent
+    measurements = [
+        {
+            "name": m.name,
+            "file": os.path.relpath(Path(m.file).resolve(), out_dir),
+            "station": m.station,
+            "quantity": m.quantity,
+            "absorbers": list(m.absorbers),
+        }
+        for m in [result.without, *result.with_absorbers]
+    ]
+    doc: dict[str, Any] = {
+        "name": f"{result.name} (identified)",
+        "wheelset": {
+            "rolling_radius": result.rolling_radius,
+            "response_station": station,
+            "modes": modes,
+        },
+    }
+    if absorbers:
+        doc["absorbers"] = absorbers
+    doc["measurements"] = measurements
+    return doc, header
+
+
+def identified_config_text(result: IdentifyResult, out_path: str | Path) -> str:
+    """TOML text of :func:`identified_document`."""
+    doc, header = identified_document(result, out_path)
+    return toml_text(doc, header)

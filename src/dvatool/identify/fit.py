@@ -1,0 +1,536 @@
+"""Identification from driving-point receptances: host modes, then absorbers (docs/measurements.md).
+
+Host model at the measured station d (physics.md §1 with m_k = mu_k / phi_k(d)², the effective
+inertia; residual terms for what lies outside the band):
+
+    H(omega) = -L / omega² + U / (1 - omega² / omega_u²)
+               + sum_k 1 / (m_k (omega_k² - omega² + 2 j zeta_k omega_k omega))
+
+L [1/(kg m²)] is the mass line of the rigid-body motion and the modes below the band (1 / J_0
+for a free wheelset); U [rad/(N m)] the static compliance of the modes above it, and omega_u
+(above the band, infinite allowed) lets that compliance grow towards them as one undamped
+residual mode does (exact for a single mode above the band, but for its damping). With absorbers
+at d (physics.md §2, Woodbury with one station): ``H' = 1 / (1 / H + sum_i Z_i)``.
+
+Both fits are nonlinear least squares (:func:`scipy.optimize.least_squares`) on the complex
+relative error ``(H_model - H_meas) / |H_meas|`` (real and imaginary parts), in logarithmic
+parameters (positive by construction), from peak-picking starts. Standard uncertainties are the
+linearised ones, ``cov = s² (J^T J)^-1`` with ``s² = RSS / (2 n_freq - n_par)``, propagated to
+derived values by their gradients; an absorber's include the host's uncertainty
+(``G cov_host G^T``, ``G = -(J_a^T J_a)^-1 J_a^T J_host``, the host held at its estimate).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import least_squares
+from scipy.signal import find_peaks
+
+TWO_PI = 2.0 * np.pi
+MAX_MODES = 8  # at most this many peaks are tried by the automatic mode count
+TOL = 1e-12  # least_squares ftol, xtol, gtol: noise-free data come back to round-off
+
+
+class IdentificationError(Exception):
+    """The data do not support the requested identification (a one-line reason)."""
+
+
+# --------------------------------------------------------------------------------------------
+# Models
+# --------------------------------------------------------------------------------------------
+
+
+def modal_receptance(
+    omega: np.ndarray,
+    natural_omega: np.ndarray,
+    damping_ratio: np.ndarray,
+    effective_inertia: np.ndarray,
+    lower_residual: float,
+    upper_residual: float,
+    upper_curvature: float = 0.0,
+) -> np.ndarray:
+    """Driving-point receptance of the host model above (module docstring). [rad/(N m)]
+
+    Parameters
+    ----------
+    omega : (n_freq,). [rad/s]
+    natural_omega, damping_ratio, effective_inertia : (n_modes,). [rad/s], [-], [kg m^2]
+    lower_residual : L, the mass-line coefficient of ``-L / omega²``. [1/(kg m^2)]
+    upper_residual : U, the static compliance. [rad/(N m)]
+    upper_curvature : 1 / omega_u², 0 for a constant compliance. [s^2/rad^2]
+    """
+    w = np.asarray(omega, dtype=float)
+    d = natural_omega**2 - w[:, None] ** 2 + 2j * damping_ratio * natural_omega * w[:, None]
+    upper = upper_residual / (1.0 - upper_curvature * w**2)
+    return (1.0 / (effective_inertia * d)).sum(axis=1) - lower_residual / w**2 + upper
+
+
+def absorber_stiffness(
+    omega: np.ndarray, inertia: np.ndarray, stiffness: np.ndarray, damping: np.ndarray
+) -> np.ndarray:
+    """Each absorber's dynamic stiffness seen from the axle, summed over absorbers. [N m/rad]
+
+    ``Z = -omega² J_a (k_a + j omega c_a) / (k_a + j omega c_a - omega² J_a)`` (physics.md §2).
+    """
+    w = np.asarray(omega, dtype=float)[:, None]
+    kappa = stiffness + 1j * w * damping
+    return (-(w**2) * inertia * kappa / (kappa - w**2 * inertia)).sum(axis=1)
+
+
+def with_absorbers(host: np.ndarray, dynamic_stiffness: np.ndarray) -> np.ndarray:
+    """Driving-point receptance with absorbers at the same station, ``1 / (1/H + Z)``."""
+    return host / (1.0 + host * dynamic_stiffness)
+
+
+# --------------------------------------------------------------------------------------------
+# Results
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class HostFit:
+    """Identified host at one station: modes, residual terms, their covariance (SI, Hz).
+
+    ``covariance`` is over (f_1, zeta_1, m_1, f_2, ..., L, U, 1/omega_u²) in those units;
+    ``parameters`` and ``parameter_covariance`` are the fit's own (ln omega, ln zeta, ln m per
+    mode, then L, U and 1/omega_u² divided by ``scales``).
+    """
+
+    frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+    effective_inertia: np.ndarray
+    lower_residual: float
+    upper_residual: float
+    upper_curvature: float  # 1 / omega_u^2 [s^2/rad^2]
+    covariance: np.ndarray
+    parameters: np.ndarray
+    parameter_covariance: np.ndarray
+    scales: tuple[float, float, float]
+    residual_db_rms: float
+    candidates: int  # peaks found in the data
+    criterion: dict[int, float] = field(default_factory=dict)  # mode count -> BIC
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.frequency_hz.size)
+
+    def uncertainty(self) -> np.ndarray:
+        """Standard uncertainties, (n_modes, 3) for (f [Hz], zeta [-], m [kg m^2])."""
+        s = np.sqrt(np.clip(np.diag(self.covariance), 0.0, None))
+        return s[: 3 * self.n_modes].reshape(-1, 3)
+
+    def residual_uncertainty(self) -> tuple[float, float]:
+        """Standard uncertainties of L [1/(kg m^2)] and U [rad/(N m)]."""
+        s = np.sqrt(np.clip(np.diag(self.covariance), 0.0, None))
+        return float(s[-3]), float(s[-2])
+
+    def receptance(self, omega: np.ndarray) -> np.ndarray:
+        """The identified host's driving-point receptance. [rad/(N m)]"""
+        return host_from_parameters(omega, self.parameters, self.scales)
+
+
+@dataclass(frozen=True)
+class AbsorberFit:
+    """Identified absorbers (arrays over absorbers) with standard uncertainties (SI, Hz)."""
+
+    names: tuple[str, ...]
+    inertia: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    inertia_given: np.ndarray  # bool: held at the config's value
+    covariance: np.ndarray  # over (J_1, k_1, c_1, J_2, ...), host uncertainty included
+    residual_db_rms: dict[str, float]  # per measurement
+
+    @property
+    def tuned_frequency_hz(self) -> np.ndarray:
+        return np.sqrt(self.stiffness / self.inertia) / TWO_PI
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        """``c_a / (2 sqrt(k_a J_a))``. [-]"""
+        return self.damping / (2.0 * np.sqrt(self.stiffness * self.inertia))
+
+    def uncertainty(self) -> np.ndarray:
+        """(n_abs, 5): standard uncertainties of J, k, c, f_a [Hz], zeta_a."""
+        out = np.zeros((len(self.names), 5))
+        for i in range(len(self.names)):
+            c = self.covariance[3 * i : 3 * i + 3, 3 * i : 3 * i + 3]
+            x = np.array([self.inertia[i], self.stiffness[i], self.damping[i]])
+            # relative gradients (log) of f_a = sqrt(k/J)/2pi and zeta = c / (2 sqrt(kJ))
+            g_f = np.array([-0.5, 0.5, 0.0]) / x * self.tuned_frequency_hz[i]
+            g_z = np.array([-0.5, -0.5, 1.0]) / x * self.damping_ratio[i]
+            out[i, :3] = np.sqrt(np.clip(np.diag(c), 0.0, None))
+            out[i, 3] = np.sqrt(max(g_f @ c @ g_f, 0.0))
+            out[i, 4] = np.sqrt(max(g_z @ c @ g_z, 0.0))
+        return out
+
+
+def db_rms(model: np.ndarray, measured: np.ndarray) -> float:
+    """Root mean square of ``20 log10 |model / measured|``. [dB]"""
+    return float(np.sqrt(np.mean((20.0 * np.log10(np.abs(model / measured))) ** 2)))
+
+
+# --------------------------------------------------------------------------------------------
+# Starting values: peak picking
+# --------------------------------------------------------------------------------------------
+
+
+def noise_db(magnitude_db: np.ndarray) -> float:
+    """Robust estimate of the scatter of a log-magnitude curve (MAD of second differences). [dB]"""
+    d2 = np.diff(magnitude_db, 2)
+    return float(1.4826 * np.median(np.abs(d2 - np.median(d2))) / np.sqrt(6.0))
+
+
+def peak_candidates(
+    frequency_hz: np.ndarray, receptance: np.ndarray
+) -> list[tuple[float, float, float]]:
+    """Resonance peaks of |H|: ``(frequency [Hz], damping ratio [-], prominence [dB])``, most
+    prominent first.
+
+    A peak must stand out of the curve (lightly smoothed) by max(1 dB, 8 x its scatter) and not
+    sit on the first or last point; its damping comes from the half-power bandwidth
+    ``zeta = (f_2 - f_1) / (2 f_peak)`` (0.01 when a half-power point is outside the data).
+    """
+    mag_db = 20.0 * np.log10(np.abs(receptance))
+    kernel = np.ones(5) / 5.0
+    smooth = np.convolve(np.pad(mag_db, 2, mode="edge"), kernel, mode="valid")
+    threshold = max(1.0, 8.0 * noise_db(mag_db))
+    peaks, props = find_peaks(smooth, prominence=threshold)
+    out: list[tuple[float, float, float]] = []
+    logf = np.log(frequency_hz)
+    for p, prom in zip(peaks, props["prominences"], strict=True):
+        level = smooth[p] - 20.0 * np.log10(np.sqrt(2.0))
+        left = p
+        while left > 0 and smooth[left] > level:
+            left -= 1
+        right = p
+        while right < smooth.size - 1 and smooth[right] > level:
+            right += 1
+        if smooth[left] > level or smooth[right] > level:
+            zeta = 0.01
+        else:
+            f1 = np.exp(np.interp(level, [smooth[left], smooth[left + 1]], logf[left : left + 2]))
+            f2 = np.exp(
+                np.interp(level, [smooth[right], smooth[right - 1]], [logf[right], logf[right - 1]])
+            )
+            zeta = float(np.clip((f2 - f1) / (2.0 * frequency_hz[p]), 1e-4, 0.5))
+        out.append((float(frequency_hz[p]), zeta, float(prom)))
+    out.sort(key=lambda c: -c[2])
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Host fit
+# --------------------------------------------------------------------------------------------
+
+
+def host_from_parameters(
+    omega: np.ndarray, p: np.ndarray, scales: tuple[float, float, float]
+) -> np.ndarray:
+    """Host receptance from the fit's parameter vector (see :class:`HostFit`). [rad/(N m)]"""
+    n = (p.size - 3) // 3
+    x = p[: 3 * n].reshape(n, 3)
+    return modal_receptance(
+        omega,
+        np.exp(x[:, 0]),
+        np.exp(x[:, 1]),
+        np.exp(x[:, 2]),
+        p[-3] * scales[0],
+        p[-2] * scales[1],
+        p[-1] * scales[2],
+    )
+
+
+def _host_jacobian(
+    omega: np.ndarray, p: np.ndarray, scales: tuple[float, float, float], weight: np.ndarray
+) -> np.ndarray:
+    n = (p.size - 3) // 3
+    x = p[: 3 * n].reshape(n, 3)
+    wk, zk, mk = np.exp(x[:, 0]), np.exp(x[:, 1]), np.exp(x[:, 2])
+    w = omega[:, None]
+    d = wk**2 - w**2 + 2j * zk * wk * w
+    q = 1.0 / (mk * d)
+    cols = np.empty((omega.size, p.size), dtype=complex)
+    cols[:, 0 : 3 * n : 3] = -q / d * (2.0 * wk**2 + 2j * zk * wk * w)
+    cols[:, 1 : 3 * n : 3] = -q / d * (2j * zk * wk * w)
+    cols[:, 2 : 3 * n : 3] = -q
+    growth = 1.0 / (1.0 - p[-1] * scales[2] * omega**2)
+    cols[:, -3] = -scales[0] / omega**2
+    cols[:, -2] = scales[1] * growth
+    cols[:, -1] = p[-2] * scales[1] * scales[2] * omega**2 * growth**2
+    cols *= weight[:, None]
+    return np.concatenate([cols.real, cols.imag])
+
+
+def _stack(z: np.ndarray) -> np.ndarray:
+    return np.concatenate([z.real, z.imag])
+
+
+UPPER_LIMIT = 0.95  # omega_u >= omega_max / sqrt(0.95): the residual mode stays above the band
+
+
+def _fit_host_once(
+    omega: np.ndarray, measured: np.ndarray, starts: Sequence[tuple[float, float]]
+) -> tuple[np.ndarray, tuple[float, float, float], float, np.ndarray]:
+    """One least-squares fit from ``starts`` = [(f [Hz], zeta)]; returns parameters, scales,
+    RSS and the final Jacobian."""
+    weight = 1.0 / np.abs(measured)
+    starts = sorted(starts)
+    wk = np.array([TWO_PI * f for f, _ in starts])
+    zk = np.array([z for _, z in starts])
+    # effective inertia from the peak height |H| ~ 1 / (2 zeta m omega_k^2)
+    peak = np.abs(np.interp(wk, omega, np.abs(measured)))
+    mk = 1.0 / (2.0 * zk * wk**2 * peak)
+    scales = (
+        float(np.abs(measured[0]) * omega[0] ** 2),
+        float(np.abs(measured[-1])),
+        float(1.0 / omega[-1] ** 2),
+    )
+    # residual terms: linear least squares with the modes at their starts, omega_u infinite
+    modes = modal_receptance(omega, wk, zk, mk, 0.0, 0.0)
+    basis = np.stack([-scales[0] / omega**2, np.full(omega.size, scales[1])], axis=1)
+    a = np.concatenate([(basis * weight[:, None]).real, (basis * weight[:, None]).imag])
+    b = _stack((measured - modes) * weight)
+    lu = np.linalg.lstsq(a, b, rcond=None)[0]
+    p0 = np.concatenate([np.column_stack([np.log(wk), np.log(zk), np.log(mk)]).ravel(), lu, [0.0]])
+    lower = np.full(p0.size, -np.inf)
+    upper = np.full(p0.size, np.inf)
+    lower[-1], upper[-1] = 0.0, UPPER_LIMIT
+
+    def residual(p: np.ndarray) -> np.ndarray:
+        return _stack((host_from_parameters(omega, p, scales) - measured) * weight)
+
+    def jacobian(p: np.ndarray) -> np.ndarray:
+        return _host_jacobian(omega, p, scales, weight)
+
+    sol = least_squares(
+        residual,
+        p0,
+        jac=jacobian,
+        bounds=(lower, upper),
+        method="trf",
+        x_scale="jac",
+        ftol=TOL,
+        xtol=TOL,
+        gtol=TOL,
+        max_nfev=2000,
+    )
+    return sol.x, scales, float(sol.fun @ sol.fun), sol.jac
+
+
+def _covariance(jac: np.ndarray, rss: float) -> np.ndarray:
+    """``s² (J^T J)^-1`` with ``s² = RSS / (rows - columns)`` (pseudo-inverse by SVD)."""
+    dof = max(jac.shape[0] - jac.shape[1], 1)
+    _, sv, vt = np.linalg.svd(jac, full_matrices=False)
+    keep = sv > sv[0] * 1e-12
+    inv = (vt[keep].T / sv[keep] ** 2) @ vt[keep]
+    return rss / dof * inv
+
+
+def fit_host(
+    frequency_hz: np.ndarray, receptance: np.ndarray, *, modes: int | None = None
+) -> HostFit:
+    """Identify the host modes and residual terms from one driving-point receptance.
+
+    Parameters
+    ----------
+    frequency_hz : (n_freq,), increasing. [Hz]
+    receptance : (n_freq,) complex rotational receptance H. [rad/(N m)]
+    modes : the number of modes to fit; None chooses it: every count from 1 to the number of
+        peaks found (at most :data:`MAX_MODES`, the most prominent first) is fitted and the one
+        with the smallest Bayesian information criterion ``2N ln(RSS/2N) + p ln(2N)`` kept.
+
+    Raises
+    ------
+    IdentificationError : no resonance peak in the data, or fewer peaks than ``modes``.
+    """
+    omega = TWO_PI * np.asarray(frequency_hz, dtype=float)
+    measured = np.asarray(receptance, dtype=complex)
+    cands = peak_candidates(frequency_hz, measured)
+    if not cands:
+        raise IdentificationError(
+            "no resonance peak found in the measured band (a peak must stand at least 1 dB above "
+            "its surroundings and not be on the band edge)"
+        )
+    if modes is not None and modes > len(cands):
+        raise IdentificationError(
+            f"--modes {modes}: only {len(cands)} resonance peak(s) found in the measured band "
+            f"(at {', '.join(f'{c[0]:.4g}' for c in cands)} Hz)"
+        )
+    counts = [modes] if modes is not None else list(range(1, min(len(cands), MAX_MODES) + 1))
+    rows = 2 * omega.size
+    best: tuple[float, int, tuple] | None = None
+    criterion: dict[int, float] = {}
+    for n in counts:
+        p, scales, rss, jac = _fit_host_once(omega, measured, [c[:2] for c in cands[:n]])
+        bic = rows * np.log(max(rss, 1e-300) / rows) + p.size * np.log(rows)
+        criterion[n] = float(bic)
+        if best is None or bic < best[0]:
+            best = (bic, n, (p, scales, rss, jac))
+    assert best is not None
+    p, scales, rss, jac = best[2]
+    n = best[1]
+    cov_p = _covariance(jac, rss)
+    x = p[: 3 * n].reshape(n, 3)
+    order = np.argsort(x[:, 0])
+    x = x[order]
+    perm = np.concatenate([(3 * order[:, None] + np.arange(3)).ravel(), 3 * n + np.arange(3)])
+    p = np.concatenate([x.ravel(), p[-3:]])
+    cov_p = cov_p[np.ix_(perm, perm)]
+    modal = np.column_stack([np.exp(x[:, 0]) / TWO_PI, np.exp(x[:, 1]), np.exp(x[:, 2])])
+    t = np.concatenate([modal.ravel(), scales])  # d natural / d parameter (log or scaled)
+    model = host_from_parameters(omega, p, scales)
+    return HostFit(
+        frequency_hz=modal[:, 0],
+        damping_ratio=modal[:, 1],
+        effective_inertia=modal[:, 2],
+        lower_residual=float(p[-3] * scales[0]),
+        upper_residual=float(p[-2] * scales[1]),
+        upper_curvature=float(p[-1] * scales[2]),
+        covariance=t[:, None] * cov_p * t[None, :],
+        parameters=p,
+        parameter_covariance=cov_p,
+        scales=scales,
+        residual_db_rms=db_rms(model, measured),
+        candidates=len(cands),
+        criterion=criterion,
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# Absorber fit
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class AbsorberStart:
+    """What is known of an absorber before the fit: its name, the effective inertia and
+    frequency of the mode it targets, and its inertia if it was weighed."""
+
+    name: str
+    mode_frequency_hz: float  # [Hz]
+    mode_effective_inertia: float  # [kg m^2]
+    inertia: float | None = None  # [kg m^2]
+
+
+@dataclass(frozen=True)
+class WithAbsorbers:
+    """A with-absorber measurement: its name, frequencies [Hz], receptance [rad/(N m)] and the
+    positions (in the absorber list) of the absorbers it had fitted."""
+
+    name: str
+    frequency_hz: np.ndarray
+    receptance: np.ndarray
+    absorbers: tuple[int, ...]
+
+
+LAMBDA_START = 0.03  # inertia-ratio start when an absorber's inertia is not given
+
+
+def fit_absorbers(
+    host: HostFit, starts: Sequence[AbsorberStart], measurements: Sequence[WithAbsorbers]
+) -> AbsorberFit:
+    """Identify every absorber's stiffness and damping (and inertia when not given) from the
+    with-absorber measurements, the host held at ``host`` (module docstring).
+
+    Starts: the equal-peak design of each absorber's inertia ratio (physics.md §2), then the best
+    point of a grid of tuning ratios 0.7-1.2 and damping ratios 0.01-0.5 around it.
+    """
+    n_abs = len(starts)
+    free_j = np.array([s.inertia is None for s in starts])
+    ja0 = np.array(
+        [
+            s.inertia if s.inertia is not None else LAMBDA_START * s.mode_effective_inertia
+            for s in starts
+        ]
+    )
+    data = [
+        (
+            TWO_PI * np.asarray(m.frequency_hz, dtype=float),
+            np.asarray(m.receptance, dtype=complex),
+            np.array(m.absorbers, dtype=int),
+        )
+        for m in measurements
+    ]
+    host_h = [host.receptance(w) for w, _, _ in data]
+    weights = [1.0 / np.abs(h) for _, h, _ in data]
+
+    def unpack(p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        ka = np.exp(p[:n_abs])
+        ca = np.exp(p[n_abs : 2 * n_abs])
+        ja = ja0.copy()
+        ja[free_j] = np.exp(p[2 * n_abs :])
+        return ja, ka, ca
+
+    def residual_with(p: np.ndarray, hosts: Sequence[np.ndarray]) -> np.ndarray:
+        ja, ka, ca = unpack(p)
+        parts = []
+        for (w, h, idx), hh, wt in zip(data, hosts, weights, strict=True):
+            z = absorber_stiffness(w, ja[idx], ka[idx], ca[idx])
+            parts.append(_stack((with_absorbers(hh, z) - h) * wt))
+        return np.concatenate(parts)
+
+    def residual(p: np.ndarray) -> np.ndarray:
+        return residual_with(p, host_h)
+
+    # starts: equal peak, then a grid per absorber (coordinate-wise)
+    lam = ja0 / np.array([s.mode_effective_inertia for s in starts])
+    wk = np.array([TWO_PI * s.mode_frequency_hz for s in starts])
+    beta0 = 1.0 / (1.0 + lam)
+    zeta0 = np.sqrt(3.0 * lam / (8.0 * (1.0 + lam)))
+    wa = beta0 * wk
+    p = np.concatenate([np.log(ja0 * wa**2), np.log(2.0 * zeta0 * wa * ja0), np.log(ja0[free_j])])
+    for i in range(n_abs):
+        best = (float(residual(p) @ residual(p)), p)
+        for beta in np.geomspace(0.7, 1.2, 21):
+            for zeta in np.geomspace(0.01, 0.5, 13):
+                q = p.copy()
+                w_a = beta * wk[i]
+                q[i] = np.log(ja0[i] * w_a**2)
+                q[n_abs + i] = np.log(2.0 * zeta * w_a * ja0[i])
+                r = residual(q)
+                cost = float(r @ r)
+                if cost < best[0]:
+                    best = (cost, q)
+        p = best[1]
+    sol = least_squares(residual, p, method="lm", ftol=TOL, xtol=TOL, gtol=TOL, max_nfev=4000)
+    rss = float(sol.fun @ sol.fun)
+    ja_jac = sol.jac
+    cov_a = _covariance(ja_jac, rss)
+    # the host's uncertainty, by the sensitivity of the estimate to the host parameters
+    hp = host.parameters
+    jh = np.empty((sol.fun.size, hp.size))
+    for j in range(hp.size):
+        step = 1e-6 * max(1.0, abs(hp[j]))
+        hq = hp.copy()
+        hq[j] += step
+        hosts = [host_from_parameters(w, hq, host.scales) for w, _, _ in data]
+        jh[:, j] = (residual_with(sol.x, hosts) - sol.fun) / step
+    gain = -np.linalg.pinv(ja_jac.T @ ja_jac) @ ja_jac.T @ jh
+    cov_p = cov_a + gain @ host.parameter_covariance @ gain.T
+    ja, ka, ca = unpack(sol.x)
+    # to natural units, ordered (J, k, c) per absorber; a given inertia has no variance
+    t = np.zeros((3 * n_abs, sol.x.size))
+    free_pos = np.cumsum(free_j) - 1
+    for i in range(n_abs):
+        if free_j[i]:
+            t[3 * i, 2 * n_abs + free_pos[i]] = ja[i]
+        t[3 * i + 1, i] = ka[i]
+        t[3 * i + 2, n_abs + i] = ca[i]
+    rms = {}
+    for m, (w, h, idx), hh in zip(measurements, data, host_h, strict=True):
+        rms[m.name] = db_rms(
+            with_absorbers(hh, absorber_stiffness(w, ja[idx], ka[idx], ca[idx])), h
+        )
+    return AbsorberFit(
+        names=tuple(s.name for s in starts),
+        inertia=ja,
+        stiffness=ka,
+        damping=ca,
+        inertia_given=~free_j,
+        covariance=t @ cov_p @ t.T,
+        residual_db_rms=rms,
+    )

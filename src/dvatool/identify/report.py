@@ -1,0 +1,198 @@
+"""``dvatool identify``'s records: the payload (JSON) and the tables, from an IdentifyResult."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from dvatool.identify.run import IdentifyResult
+from dvatool.io.render import Column, Table
+
+
+class IdentifyReport:
+    """Modes, absorbers and fit quality of an identification (SI units, Hz)."""
+
+    def __init__(self, result: IdentifyResult) -> None:
+        self.result = result
+
+    def mode_records(self) -> list[dict[str, Any]]:
+        host = self.result.host
+        u = host.uncertainty()
+        return [
+            {
+                "index": k + 1,
+                "frequency_hz": float(host.frequency_hz[k]),
+                "frequency_hz_uncertainty": float(u[k, 0]),
+                "damping_ratio": float(host.damping_ratio[k]),
+                "damping_ratio_uncertainty": float(u[k, 1]),
+                "effective_inertia": float(host.effective_inertia[k]),
+                "effective_inertia_uncertainty": float(u[k, 2]),
+            }
+            for k in range(host.n_modes)
+        ]
+
+    def absorber_records(self) -> list[dict[str, Any]]:
+        fit = self.result.absorber_fit
+        if fit is None:
+            return []
+        u = fit.uncertainty()
+        out = []
+        for a in self.result.absorbers:
+            i = a.index
+            out.append(
+                {
+                    "name": a.name,
+                    "mode": a.mode,
+                    "station": a.station,
+                    "inertia": float(fit.inertia[i]),
+                    "inertia_uncertainty": float(u[i, 0]),
+                    "inertia_given": bool(fit.inertia_given[i]),
+                    "stiffness": float(fit.stiffness[i]),
+                    "stiffness_uncertainty": float(u[i, 1]),
+                    "damping": float(fit.damping[i]),
+                    "damping_uncertainty": float(u[i, 2]),
+                    "tuned_frequency_hz": float(fit.tuned_frequency_hz[i]),
+                    "tuned_frequency_hz_uncertainty": float(u[i, 3]),
+                    "damping_ratio": float(fit.damping_ratio[i]),
+                    "damping_ratio_uncertainty": float(u[i, 4]),
+                }
+            )
+        return out
+
+    def measurement_records(self) -> list[dict[str, Any]]:
+        r = self.result
+        rows = []
+        for m in [r.without, *r.with_absorbers]:
+            model = r.model_receptance(m)
+            rms = float(np.sqrt(np.mean((20.0 * np.log10(np.abs(model / m.receptance))) ** 2)))
+            rows.append(
+                {
+                    "name": m.name,
+                    "station": m.station,
+                    "absorbers": ", ".join(m.absorbers) or "-",
+                    "points": int(m.frequency_hz.size),
+                    "band_hz": [float(m.frequency_hz[0]), float(m.frequency_hz[-1])],
+                    "residual_db_rms": rms,
+                }
+            )
+        return rows
+
+    def residual_record(self) -> dict[str, Any]:
+        host = self.result.host
+        ul, uu = host.residual_uncertainty()
+        curvature = host.upper_curvature
+        return {
+            "lower_residual": host.lower_residual,
+            "lower_residual_uncertainty": ul,
+            "upper_residual": host.upper_residual,
+            "upper_residual_uncertainty": uu,
+            "upper_residual_frequency_hz": (
+                float(1.0 / np.sqrt(curvature) / (2.0 * np.pi)) if curvature > 0 else None
+            ),
+        }
+
+    def payload(self) -> dict[str, Any]:
+        r = self.result
+        host = r.host
+        return {
+            "name": r.name,
+            "station": r.station,
+            "rolling_radius": r.rolling_radius,
+            "mode_count": "forced" if r.forced_modes is not None else "automatic",
+            "peaks_found": host.candidates,
+            "modes": self.mode_records(),
+            "residuals": self.residual_record(),
+            "absorbers": self.absorber_records(),
+            "measurements": self.measurement_records(),
+            "warnings": list(r.warnings),
+        }
+
+    def tables(self) -> list[Table]:
+        r = self.result
+        host = r.host
+        res = self.residual_record()
+        count = (
+            f"forced (--modes {r.forced_modes})"
+            if r.forced_modes is not None
+            else f"chosen by the Bayesian information criterion from {host.candidates} peak(s)"
+        )
+        upper = res["upper_residual_frequency_hz"]
+        notes = [
+            f"{host.n_modes} mode(s), {count}; modes numbered from 1 in the measured band; m is "
+            f'the effective inertia mu/phi^2 at "{r.station}" (docs/measurements.md)',
+            f"residual terms: mass line -L/w^2 with L = {res['lower_residual']:.5g} +- "
+            f"{res['lower_residual_uncertainty']:.2g} 1/(kg m^2)"
+            + (
+                f" (J0 = 1/L = {1.0 / res['lower_residual']:.5g} kg m^2)"
+                if res["lower_residual"] > 0
+                else ""
+            )
+            + f"; compliance U = {res['upper_residual']:.5g} +- "
+            f"{res['upper_residual_uncertainty']:.2g} rad/(N m)"
+            + (f", residual mode at {upper:.5g} Hz" if upper is not None else ""),
+            "+- : one standard uncertainty, from the fit's Jacobian and residual",
+        ]
+        modes = Table(
+            title=f"Identified modes at {r.station}",
+            name="modes",
+            columns=[
+                Column("index", "mode", "d"),
+                Column("frequency_hz", "f [Hz]", ".6g"),
+                Column("frequency_hz_uncertainty", "+- [Hz]", ".2g"),
+                Column("damping_ratio", "zeta [-]", ".5g"),
+                Column("damping_ratio_uncertainty", "+- [-]", ".2g"),
+                Column("effective_inertia", "m [kg m^2]", ".6g"),
+                Column("effective_inertia_uncertainty", "+- [kg m^2]", ".2g"),
+            ],
+            rows=self.mode_records(),
+            notes=notes,
+        )
+        tables = [modes]
+        if r.absorber_fit is not None:
+            tables.append(
+                Table(
+                    title="Identified absorbers",
+                    name="absorbers",
+                    columns=[
+                        Column("name", "absorber", "s"),
+                        Column("mode", "mode", "d"),
+                        Column("inertia", "J_a [kg m^2]", ".5g"),
+                        Column("inertia_uncertainty", "+-", ".2g"),
+                        Column("stiffness", "k_a [N m/rad]", ".5g"),
+                        Column("stiffness_uncertainty", "+-", ".2g"),
+                        Column("damping", "c_a [N m s/rad]", ".5g"),
+                        Column("damping_uncertainty", "+-", ".2g"),
+                        Column("tuned_frequency_hz", "f_a [Hz]", ".5g"),
+                        Column("tuned_frequency_hz_uncertainty", "+-", ".2g"),
+                        Column("damping_ratio", "zeta_a [-]", ".4g"),
+                        Column("damping_ratio_uncertainty", "+-", ".2g"),
+                    ],
+                    rows=self.absorber_records(),
+                    notes=[
+                        "J_a +- 0: the weighed inertia of the config, held"
+                        if any(r.absorber_fit.inertia_given)
+                        else "J_a identified with k_a and c_a",
+                        "uncertainties include the host's (held at its identified modes)",
+                    ],
+                )
+            )
+        rows = self.measurement_records()
+        for row in rows:
+            row["band"] = f"{row['band_hz'][0]:.5g}-{row['band_hz'][1]:.5g}"
+        tables.append(
+            Table(
+                title="Fit against the measurements",
+                name="fit",
+                columns=[
+                    Column("name", "measurement", "s"),
+                    Column("station", "station", "s"),
+                    Column("absorbers", "absorbers", "s"),
+                    Column("points", "points", "d"),
+                    Column("band", "band [Hz]", "s"),
+                    Column("residual_db_rms", "residual [dB rms]", ".3g"),
+                ],
+                rows=rows,
+            )
+        )
+        return tables

@@ -1,0 +1,89 @@
+"""Measurements of a config, read and converted: :class:`Measurement` records."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from dvatool.io.problems import ConfigError, Problem
+from dvatool.measurements.quantities import to_receptance
+from dvatool.measurements.readers import FrequencyResponse, MeasurementFileError, read_csv, read_uff
+
+if TYPE_CHECKING:
+    from dvatool.config import Config
+
+TWO_PI = 2.0 * np.pi
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """A driving-point measurement at ``station``, converted to the rotational receptance.
+
+    ``receptance`` is H = theta / T [rad/(N m)] at ``frequency_hz`` [Hz]; ``absorbers`` names
+    the absorbers fitted during the test (empty: the bare wheelset).
+    """
+
+    name: str
+    file: str
+    station: str
+    quantity: str
+    absorbers: tuple[str, ...]
+    frequency_hz: np.ndarray
+    receptance: np.ndarray
+    rolling_radius: float
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Angular frequencies. [rad/s]"""
+        return TWO_PI * self.frequency_hz
+
+    @property
+    def rolling_receptance(self) -> np.ndarray:
+        """Rolling-direction receptance r² H. [m/N]"""
+        return self.rolling_radius**2 * self.receptance
+
+
+def read_response(path: str | Path, quantity: str) -> FrequencyResponse:
+    """One file, by its suffix (.csv, or .uff / .unv: dataset 58)."""
+    if str(path).lower().endswith(".csv"):
+        return read_csv(path)
+    return read_uff(path, quantity)
+
+
+def load_measurements(config: Config, config_file: str | Path) -> list[Measurement]:
+    """Every ``[[measurements]]`` entry read (paths relative to the config file) and turned into
+    the rotational receptance.
+
+    Raises :class:`ConfigError` with one line per bad file (all files are read first), each
+    naming the key path, the file and the line or dataset.
+    """
+    base = Path(config_file).parent
+    problems: list[Problem] = []
+    out: list[Measurement] = []
+    r = config.wheelset.rolling_radius
+    for i, spec in enumerate(config.measurements):
+        path = base / spec.file
+        try:
+            response = read_response(path, spec.quantity)
+        except MeasurementFileError as exc:
+            problems += [Problem(f"measurements[{i}].file", f"{path}: {p}") for p in exc.problems]
+            continue
+        omega = TWO_PI * response.frequency_hz
+        out.append(
+            Measurement(
+                name=spec.name,
+                file=str(path),
+                station=spec.station,
+                quantity=spec.quantity,
+                absorbers=tuple(spec.absorbers),
+                frequency_hz=response.frequency_hz,
+                receptance=to_receptance(response.values, omega, spec.quantity, r),
+                rolling_radius=r,
+            )
+        )
+    if problems:
+        raise ConfigError(str(config_file), problems)
+    return out

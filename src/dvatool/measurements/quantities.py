@@ -1,0 +1,74 @@
+"""Measured quantities and their conversion to the rotational receptance (docs/measurements.md).
+
+Time dependence exp(+j omega t) throughout (physics.md §1: a damped mode has Im H < 0). A
+receptance X/F becomes a mobility V/F = j omega X/F and an accelerance A/F = -omega^2 X/F; a
+rolling-direction quantity is the rotational one times r² (physics.md §1: a tangential force F
+at the rolling radius r is a torque r F, the tangential displacement is r theta).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+Quantity = Literal[
+    "rolling-receptance",
+    "rolling-mobility",
+    "rolling-accelerance",
+    "receptance",
+    "mobility",
+    "accelerance",
+]
+
+
+@dataclass(frozen=True)
+class QuantityInfo:
+    """What a quantity is: rolling (linear, at the rolling radius) or rotational, and the power
+    of j omega that turns a receptance into it (0 receptance, 1 mobility, 2 accelerance)."""
+
+    rolling: bool
+    derivative: int
+    unit: str
+
+
+QUANTITIES: dict[str, QuantityInfo] = {
+    "rolling-receptance": QuantityInfo(True, 0, "m/N"),
+    "rolling-mobility": QuantityInfo(True, 1, "m/(N s)"),
+    "rolling-accelerance": QuantityInfo(True, 2, "m/(N s^2)"),
+    "receptance": QuantityInfo(False, 0, "rad/(N m)"),
+    "mobility": QuantityInfo(False, 1, "rad/(N m s)"),
+    "accelerance": QuantityInfo(False, 2, "rad/(N m s^2)"),
+}
+
+
+def to_receptance(
+    values: np.ndarray, omega: np.ndarray, quantity: str, rolling_radius: float
+) -> np.ndarray:
+    """Rotational receptance H from a measured quantity. [rad/(N m)]
+
+    ``H = Q / ((j omega)^n r^2)`` for a rolling quantity, ``Q / (j omega)^n`` for a rotational
+    one, n = 0, 1, 2 for receptance, mobility, accelerance.
+
+    Parameters
+    ----------
+    values : complex, the measured quantity (SI unit of :data:`QUANTITIES`).
+    omega : angular frequency, same shape. [rad/s]
+    quantity : a key of :data:`QUANTITIES`.
+    rolling_radius : r. [m]
+    """
+    info = QUANTITIES[quantity]
+    h = np.asarray(values, dtype=complex) / (1j * np.asarray(omega, dtype=float)) ** info.derivative
+    return h / rolling_radius**2 if info.rolling else h
+
+
+def from_receptance(
+    receptance: np.ndarray, omega: np.ndarray, quantity: str, rolling_radius: float
+) -> np.ndarray:
+    """The measured quantity from the rotational receptance (inverse of :func:`to_receptance`)."""
+    info = QUANTITIES[quantity]
+    q = np.asarray(receptance, dtype=complex) * (1j * np.asarray(omega, dtype=float)) ** (
+        info.derivative
+    )
+    return q * rolling_radius**2 if info.rolling else q

@@ -1,0 +1,81 @@
+"""The ``[[measurements]]`` section: measured driving-point receptances, and their rules.
+
+Each entry names a file (CSV or universal file dataset 58, relative to the config file), the
+station where it was measured and excited, the quantity it holds and the ``[[absorbers]]``
+fitted during the test (docs/measurements.md).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from dvatool.io.fields import Section, Text
+from dvatool.io.problems import Problem, did_you_mean
+from dvatool.measurements.quantities import Quantity
+
+if TYPE_CHECKING:
+    from dvatool.config import Config
+
+
+class MeasurementSpec(Section):
+    name: Text
+    file: Text  # .csv, .uff or .unv; relative to the config file
+    station: Text  # measured and excited there (a driving point)
+    quantity: Quantity = "rolling-receptance"
+    absorbers: list[Text] = []  # names of the [[absorbers]] fitted during the test
+
+
+def absorber_names(config: Config) -> list[str]:
+    """The name of every ``[[absorbers]]`` entry (``A<i+1>`` when it has none)."""
+    return [a.name or f"A{i + 1}" for i, a in enumerate(config.absorbers)]
+
+
+def measurement_stations(config: Config) -> list[str]:
+    """Stations named by the measurements and absorbers, in order of first appearance (the
+    stations of a config that describes no wheelset, for ``dvatool identify``)."""
+    names: list[str] = []
+    for s in [m.station for m in config.measurements] + [a.station for a in config.absorbers]:
+        if s not in names:
+            names.append(s)
+    return names
+
+
+def measurement_problems(config: Config, stations: list[str]) -> list[Problem]:
+    """Unique names, known stations, known and distinct absorbers, one file suffix we read."""
+    out: list[Problem] = []
+    seen: dict[str, int] = {}
+    known = absorber_names(config)
+    for i, m in enumerate(config.measurements):
+        where = f"measurements[{i}]"
+        if m.name in seen:
+            out.append(
+                Problem(
+                    f"{where}.name",
+                    f'duplicate measurement name "{m.name}" (already measurements[{seen[m.name]}])',
+                )
+            )
+        seen.setdefault(m.name, i)
+        if m.station not in stations:
+            out.append(
+                Problem(
+                    f"{where}.station",
+                    f'unknown station "{m.station}"{did_you_mean(m.station, stations)}; '
+                    f"stations are {', '.join(stations)}",
+                )
+            )
+        if not m.file.lower().endswith((".csv", ".uff", ".unv")):
+            out.append(
+                Problem(f"{where}.file", f'expected a .csv, .uff or .unv file (got "{m.file}")')
+            )
+        for j, name in enumerate(m.absorbers):
+            if name not in known:
+                out.append(
+                    Problem(
+                        f"{where}.absorbers[{j}]",
+                        f'unknown absorber "{name}"{did_you_mean(name, known)}; '
+                        + (f"absorbers are {', '.join(known)}" if known else "no [[absorbers]]"),
+                    )
+                )
+            elif name in m.absorbers[:j]:
+                out.append(Problem(f"{where}.absorbers[{j}]", f'"{name}" listed twice'))
+    return out
