@@ -306,9 +306,7 @@ def _fit_host_once(
     def jacobian(p: np.ndarray) -> np.ndarray:
         return _host_jacobian(omega, p, scales, weight)
 
-    sol = least_squares(
-        residual,
-        p0,
+    options = dict(
         jac=jacobian,
         bounds=(lower, upper),
         method="trf",
@@ -318,6 +316,11 @@ def _fit_host_once(
         gtol=TOL,
         max_nfev=2000,
     )
+    sol = least_squares(residual, p0, **options)
+    # reweight by the model, not the noisy data: weights 1/|H_meas| favour the points where the
+    # noise lowered |H| and bias the peaks low (a 2-3 sigma bias of m at 5 % noise otherwise)
+    weight = 1.0 / np.abs(host_from_parameters(omega, sol.x, scales))
+    sol = least_squares(residual, sol.x, **options)
     return sol.x, scales, float(sol.fun @ sol.fun), sol.jac
 
 
@@ -497,6 +500,12 @@ def fit_absorbers(
                     best = (cost, q)
         p = best[1]
     sol = least_squares(residual, p, method="lm", ftol=TOL, xtol=TOL, gtol=TOL, max_nfev=4000)
+    # reweight by the model (as in the host fit), then the final fit
+    weights[:] = [
+        1.0 / np.abs(with_absorbers(hh, absorber_stiffness(w, *[v[idx] for v in unpack(sol.x)])))
+        for (w, _, idx), hh in zip(data, host_h, strict=True)
+    ]
+    sol = least_squares(residual, sol.x, method="lm", ftol=TOL, xtol=TOL, gtol=TOL, max_nfev=4000)
     rss = float(sol.fun @ sol.fun)
     ja_jac = sol.jac
     cov_a = _covariance(ja_jac, rss)
