@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -18,6 +19,10 @@ from dvatool.cli.common import (
     write_files,
 )
 from dvatool.io.render import OutputFormat
+
+if TYPE_CHECKING:
+    from dvatool.config import Config
+    from dvatool.measurements.data import Measurement
 
 
 def design(
@@ -41,12 +46,27 @@ def design(
     from dvatool.design.report import DesignReport
     from dvatool.design.run import run_design
     from dvatool.io.files import OutputOptions
+    from dvatool.measurements.attenuation import MeasuredDesignReport
 
     config = load_or_exit(file)
     result = guarded(lambda: run_design(config, str(file)), str(file))
     for w in result.warnings:
         warn(f"{file}: {w}")
+    measured = measured_or_exit(config, file)
     if out is not None:
-        write_files(out, outputs(result, OutputOptions(plot_format=plot_format.value)))
-    output(DesignReport(result), format)
+        options = OutputOptions(plot_format=plot_format.value)
+        write_files(out, outputs(result, options, measurements=measured))
+    output(
+        MeasuredDesignReport(DesignReport(result), measured) if measured else DesignReport(result),
+        format,
+    )
     check_criteria(config, figures_of("design", result), str(file))
+
+
+def measured_or_exit(config: Config, file: Path) -> list[Measurement]:
+    """The config's ``[[measurements]]``, read (exit 2 with one line per bad file)."""
+    if not config.measurements:
+        return []
+    from dvatool.measurements.data import load_measurements
+
+    return guarded(lambda: load_measurements(config, file), str(file))

@@ -7,7 +7,8 @@ figures ``dvatool design`` contributes to ``[criteria]`` (:func:`design_figures`
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 from dvatool.criteria import figure_name, register_figures
 from dvatool.design.report import DesignReport, ModesReport
@@ -16,22 +17,32 @@ from dvatool.io.render import report_files, tables_to_csv
 
 if TYPE_CHECKING:
     from dvatool.design.run import DesignResult
+    from dvatool.measurements.data import Measurement
     from dvatool.model.wheelset import TorsionModel
 
 
-def outputs(result: DesignResult, options: OutputOptions) -> dict[str, bytes]:
+def outputs(
+    result: DesignResult, options: OutputOptions, *, measurements: Sequence[Measurement] = ()
+) -> dict[str, bytes]:
     """``design.json``, one CSV per table (``absorbers.csv``, ``modes.csv``, ...),
     ``receptance.csv`` (frequency [Hz], magnitude [m/N] and phase without/with absorbers) and,
     with plots, ``receptance.<fmt>`` (seed Figure 7 analogue) and, when an absorber was
-    optimised, ``optimisation.<fmt>``."""
-    report = DesignReport(result)
+    optimised, ``optimisation.<fmt>``. With ``measurements`` (docs/measurements.md): the
+    measured attenuation (``measured.csv``, in ``design.json``) and the measured curves in
+    ``receptance.<fmt>``."""
+    report: Any = DesignReport(result)
+    if measurements:
+        from dvatool.measurements.attenuation import MeasuredDesignReport
+
+        report = MeasuredDesignReport(report, measurements)
     files = report_files(report, "design")
     files["receptance.csv"] = tables_to_csv([report.receptance_table()]).encode()
     if options.plots:
         from dvatool.design.plots import plot_optimisation, plot_receptance
 
         fmt = options.plot_format
-        files[f"receptance.{fmt}"] = figure_bytes(plot_receptance(result), fmt)
+        figure = plot_receptance(result, measurements=measurements)
+        files[f"receptance.{fmt}"] = figure_bytes(figure, fmt)
         if any(a.optimisation is not None for a in result.absorbers):
             files[f"optimisation.{fmt}"] = figure_bytes(plot_optimisation(result), fmt)
     return files

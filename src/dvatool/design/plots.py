@@ -10,6 +10,7 @@ the result; data stay SI, only the axes show dB.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
@@ -23,12 +24,16 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from dvatool.design.run import DesignResult
+    from dvatool.measurements.data import Measurement
 
 
-def plot_receptance(result: DesignResult, points: int = 3000) -> Figure:
+def plot_receptance(
+    result: DesignResult, points: int = 3000, *, measurements: Sequence[Measurement] = ()
+) -> Figure:
     """Seed Figure 7 analogue: |R_xx| at the response station in dB re 1 m/N, log frequency.
 
     Top: the whole range of the targeted modes; below, one zoom per targeted mode (Fig. 7a, 7b).
+    ``measurements`` are drawn solid, the model then dotted / dash-dotted (seed Fig. 7).
     """
     plt = _pyplot()
     f = result.frequency_grid_hz(points)
@@ -36,6 +41,10 @@ def plot_receptance(result: DesignResult, points: int = 3000) -> Figure:
     r1 = db(result.receptance(f, with_absorbers=True))
     n_zoom = len(result.modes)
     with_label = "with absorbers" if len(result.absorbers) > 1 else "with absorber"
+    with_style = "-." if measurements else "-"
+    without_label = "model, without absorber" if measurements else "without absorber"
+    if measurements:
+        with_label = f"model, {with_label}"
     fig = plt.figure(figsize=(9.0, 4.2 + (3.2 if n_zoom else 0.0)), layout="constrained")
     grid = fig.add_gridspec(
         2 if n_zoom else 1, max(n_zoom, 1), height_ratios=[1.2, 1] if n_zoom else [1]
@@ -46,13 +55,17 @@ def plot_receptance(result: DesignResult, points: int = 3000) -> Figure:
         zoom = fig.add_subplot(grid[1, i])
         lo, hi = mode.band_hz
         sel = (f >= lo) & (f <= hi)
-        zoom.semilogx(f[sel], r0[sel], ":", color="0.25", label="without absorber")
-        zoom.semilogx(f[sel], r1[sel], "-", color="tab:red", label=with_label)
+        zoom.semilogx(f[sel], r0[sel], ":", color="0.25", label=without_label)
+        zoom.semilogx(f[sel], r1[sel], with_style, color="tab:red", label=with_label)
         zoom.axvline(mode.frequency_hz, color="tab:blue", lw=0.8, ls="--", alpha=0.6)
         zoom.set_title(f"mode {mode.mode}: {mode.attenuation_db:.1f} dB attenuation", fontsize=10)
         axes.append(zoom)
-    ax.semilogx(f, r0, ":", color="0.25", lw=1.4, label="without absorber")
-    ax.semilogx(f, r1, "-", color="tab:red", lw=1.4, label=with_label)
+    ax.semilogx(f, r0, ":", color="0.25", lw=1.4, label=without_label)
+    ax.semilogx(f, r1, with_style, color="tab:red", lw=1.4, label=with_label)
+    if measurements:
+        from dvatool.measurements.plots import draw_measurements
+
+        draw_measurements(axes, [m.band_hz for m in result.modes], measurements)
     for mode in result.modes:
         ax.axvline(mode.frequency_hz, color="tab:blue", lw=0.8, ls="--", alpha=0.6)
         ax.annotate(

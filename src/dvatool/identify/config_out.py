@@ -80,7 +80,7 @@ def identified_document(result: IdentifyResult, out_path: str | Path) -> tuple[d
     measurements = [
         {
             "name": m.name,
-            "file": os.path.relpath(Path(m.file).resolve(), out_dir),
+            "file": _path_from(out_dir, Path(m.file).resolve()),
             "station": m.station,
             "quantity": m.quantity,
             "absorbers": list(m.absorbers),
@@ -88,7 +88,7 @@ def identified_document(result: IdentifyResult, out_path: str | Path) -> tuple[d
         for m in [result.without, *result.with_absorbers]
     ]
     doc: dict[str, Any] = {
-        "name": f"{result.name} (identified)",
+        "name": result.name if "identified" in result.name else f"{result.name} (identified)",
         "wheelset": {
             "rolling_radius": result.rolling_radius,
             "response_station": station,
@@ -99,6 +99,12 @@ def identified_document(result: IdentifyResult, out_path: str | Path) -> tuple[d
         doc["absorbers"] = absorbers
     doc["measurements"] = measurements
     return doc, header
+
+
+def _path_from(folder: Path, file: Path) -> str:
+    """``file`` relative to ``folder`` when that stays near (at most two ``..``), else absolute."""
+    rel = os.path.relpath(file, folder)
+    return rel if rel.count("..") <= 2 else str(file)
 
 
 def identified_config_text(result: IdentifyResult, out_path: str | Path) -> str:
