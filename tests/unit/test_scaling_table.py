@@ -198,7 +198,24 @@ def _payloads() -> list[dict]:
     raw["absorbers"] = raw["absorbers"][:1]
     raw["absorbers"][0]["method"] = "h2"
     out.append(DesignReport(run_design(parse_config(raw))).payload())
+    out += _measured_payloads()
     return out
+
+
+def _measured_payloads() -> list[dict]:
+    """dvatool identify on the example, and dvatool design with its measurements."""
+    from dvatool.identify.report import IdentifyReport
+    from dvatool.identify.run import run_identify
+    from dvatool.measurements.attenuation import MeasuredDesignReport
+
+    example = CONFIGS.parent / "examples" / "measured" / "bench_identify.toml"
+    result = run_identify(load_config(example, need_model=False), str(example))
+    design = run_design(load_config(CONFIGS / "ltn_inrets_bench_realised.toml"))
+    measured = [result.without, *result.with_absorbers]
+    return [
+        IdentifyReport(result).payload(),
+        MeasuredDesignReport(DesignReport(design), measured).payload(),
+    ]
 
 
 def test_every_numeric_result_key_has_an_exponent_and_no_json_rule_is_stale():
