@@ -88,13 +88,14 @@ def _escape(text: str) -> str:
     return escape(text)
 
 
-def load_or_exit(path: Path, *, strict: bool = False) -> Config:
+def load_or_exit(path: Path, *, strict: bool = False, need_model: bool = True) -> Config:
     """Read and validate ``path``; bad input exits 2. Implausible values (likely unit slips,
-    :mod:`dvatool.plausibility`) are warnings on stderr, errors with ``strict``."""
+    :mod:`dvatool.plausibility`) are warnings on stderr, errors with ``strict``.
+    ``need_model=False``: a config of ``[[measurements]]`` without modes is valid (identify)."""
     from dvatool.plausibility import plausibility_warnings
 
     try:
-        config = load_config(path)
+        config = load_config(path, need_model=need_model)
     except ConfigError as exc:
         fail_input(exc.lines())
     lines = [f"{path}: {w}" for w in plausibility_warnings(config)]
