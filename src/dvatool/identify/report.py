@@ -120,18 +120,18 @@ class IdentifyReport:
         upper = res["upper_residual_frequency_hz"]
         notes = [
             f"{host.n_modes} mode(s), {count}; modes numbered from 1 in the measured band; m is "
-            f'the effective inertia mu/phi^2 at "{r.station}" (docs/measurements.md)',
-            f"residual terms: mass line -L/w^2 with L = {res['lower_residual']:.5g} +- "
-            f"{res['lower_residual_uncertainty']:.2g} 1/(kg m^2)"
+            f'the effective inertia μ/φ² at "{r.station}" (docs/measurements.md)',
+            f"residual terms: mass line −L/ω² with L = {res['lower_residual']:.5g} ± "
+            f"{res['lower_residual_uncertainty']:.2g} 1/(kg m²)"
             + (
-                f" (J0 = 1/L = {1.0 / res['lower_residual']:.5g} kg m^2)"
+                f" (J0 = 1/L = {1.0 / res['lower_residual']:.5g} kg m²)"
                 if res["lower_residual"] > 0
                 else ""
             )
-            + f"; compliance U = {res['upper_residual']:.5g} +- "
+            + f"; compliance U = {res['upper_residual']:.5g} ± "
             f"{res['upper_residual_uncertainty']:.2g} rad/(N m)"
             + (f", residual mode at {upper:.5g} Hz" if upper is not None else ""),
-            "+- : one standard uncertainty, from the fit's Jacobian and residual",
+            "±: one standard uncertainty, from the fit's Jacobian and residual",
         ]
         modes = Table(
             title=f"Identified modes at {r.station}",
@@ -139,11 +139,11 @@ class IdentifyReport:
             columns=[
                 Column("index", "mode", "d"),
                 Column("frequency_hz", "f [Hz]", ".6g"),
-                Column("frequency_hz_uncertainty", "+- [Hz]", ".2g"),
-                Column("damping_ratio", "zeta [-]", ".5g"),
-                Column("damping_ratio_uncertainty", "+- [-]", ".2g"),
-                Column("effective_inertia", "m [kg m^2]", ".6g"),
-                Column("effective_inertia_uncertainty", "+- [kg m^2]", ".2g"),
+                Column("frequency_hz_uncertainty", "± [Hz]", ".2g"),
+                Column("damping_ratio", "ζ [-]", ".5g"),
+                Column("damping_ratio_uncertainty", "± [-]", ".2g"),
+                Column("effective_inertia", "m [kg m²]", ".6g"),
+                Column("effective_inertia_uncertainty", "± [kg m²]", ".2g"),
             ],
             rows=self.mode_records(),
             notes=notes,
@@ -157,20 +157,20 @@ class IdentifyReport:
                     columns=[
                         Column("name", "absorber", "s"),
                         Column("mode", "mode", "d"),
-                        Column("inertia", "J_a [kg m^2]", ".5g"),
-                        Column("inertia_uncertainty", "+-", ".2g"),
+                        Column("inertia", "J_a [kg m²]", ".5g"),
+                        Column("inertia_uncertainty", "±", ".2g"),
                         Column("stiffness", "k_a [N m/rad]", ".5g"),
-                        Column("stiffness_uncertainty", "+-", ".2g"),
+                        Column("stiffness_uncertainty", "±", ".2g"),
                         Column("damping", "c_a [N m s/rad]", ".5g"),
-                        Column("damping_uncertainty", "+-", ".2g"),
+                        Column("damping_uncertainty", "±", ".2g"),
                         Column("tuned_frequency_hz", "f_a [Hz]", ".5g"),
-                        Column("tuned_frequency_hz_uncertainty", "+-", ".2g"),
-                        Column("damping_ratio", "zeta_a [-]", ".4g"),
-                        Column("damping_ratio_uncertainty", "+-", ".2g"),
+                        Column("tuned_frequency_hz_uncertainty", "±", ".2g"),
+                        Column("damping_ratio", "ζ_a [-]", ".4g"),
+                        Column("damping_ratio_uncertainty", "±", ".2g"),
                     ],
                     rows=self.absorber_records(),
                     notes=[
-                        "J_a +- 0: the weighed inertia of the config, held"
+                        "J_a ± 0: the weighed inertia of the config, held"
                         if any(r.absorber_fit.inertia_given)
                         else "J_a identified with k_a and c_a",
                         "uncertainties include the host's (held at its identified modes)",

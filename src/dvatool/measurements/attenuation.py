@@ -163,7 +163,7 @@ class MeasuredDesignReport:
         return [
             *self.report.tables(),
             Table(
-                "Measured attenuation (rolling-direction receptance, band peaks)",
+                "Measured attenuation (rolling-direction receptance, resonance peaks)",
                 MEASURED_COLUMNS,
                 self.records(),
                 name="measured",
