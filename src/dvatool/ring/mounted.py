@@ -31,7 +31,12 @@ import numpy as np
 from dvatool.design.absorber import Absorber, rolling_receptance_with
 from dvatool.materials.models import Material
 from dvatool.materials.spring import MaterialSpring
-from dvatool.model.peaks import band_edges, find_peak, smallest_damping_ratio
+from dvatool.model.peaks import (
+    band_edges,
+    golden_section_max,
+    grid_points,
+    smallest_damping_ratio,
+)
 from dvatool.model.receptance import Spring
 from dvatool.model.wheelset import TWO_PI, TorsionModel
 
@@ -501,6 +506,89 @@ def receptance_with_rings(
     )
 
 
+def _receptance_at(
+    model: TorsionModel,
+    omega: np.ndarray,
+    station: str,
+    mounted: Sequence[Mounted],
+    temperature: np.ndarray,
+) -> np.ndarray:
+    """|R| at the points ``omega`` [rad/s] (n,), each at its ``temperature`` [degC] (n,). [m/N]"""
+
+    def spring(m: Mounted) -> Spring | None:
+        if m.material is None:
+            return None
+        material, g = m.material, m.geometry_factor
+        return lambda w: g * material.complex_modulus(w / TWO_PI, temperature)
+
+    r = rolling_receptance_with(
+        model, omega, station, [m.absorber for m in mounted], springs=[spring(m) for m in mounted]
+    )
+    return np.abs(r)
+
+
+def band_peaks(
+    model: TorsionModel,
+    station: str,
+    mode: int,
+    mounted: Sequence[Mounted],
+    temperatures: Sequence[float] | np.ndarray,
+    *,
+    refine_within_db: float = 2.0,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Largest |R| in the mode's band (physics.md §2) with ``mounted``, at every temperature.
+
+    :func:`dvatool.model.peaks.find_peak`'s method for all temperatures at once: one log grid
+    (spaced by the smallest damping ratio present at any of the temperatures) evaluated for
+    every temperature in one call, every local maximum within ``refine_within_db`` of its
+    row's largest refined by one vectorised golden-section search, the largest kept.
+
+    Parameters
+    ----------
+    model : the wheelset.
+    station : response station.
+    mode : torsional mode number.
+    mounted : the absorbers installed.
+    temperatures : (n_T,). [degC]
+
+    Returns
+    -------
+    omega_peak (n_T,) [rad/s], peak |R| (n_T,) [m/N].
+    """
+    temps = np.atleast_1d(np.asarray(temperatures, dtype=float))
+    lo, hi = band_edges(model, mode)
+    zmin = min(
+        smallest_damping_ratio(model, [m.equivalent_damping_ratio(float(t)) for m in mounted])
+        for t in np.unique(temps)
+    )
+    x = np.linspace(np.log(lo), np.log(hi), grid_points(lo, hi, zmin))
+    n_t, n_x = temps.size, x.size
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v = _receptance_at(
+            model, np.tile(np.exp(x), n_t), station, mounted, np.repeat(temps, n_x)
+        ).reshape(n_t, n_x)
+    if not np.all(np.isfinite(v)):
+        raise FloatingPointError("receptance is not finite inside the band")
+    best = np.argmax(v, axis=1)
+    best_x, best_v = x[best], v[np.arange(n_t), best]
+    inner = (v[:, 1:-1] >= v[:, :-2]) & (v[:, 1:-1] >= v[:, 2:])
+    inner &= v[:, 1:-1] >= best_v[:, None] * 10 ** (-refine_within_db / 20)
+    rows, cols = np.nonzero(inner)
+    cols = cols + 1
+    if rows.size:
+        t_rows = temps[rows]
+        xs, vs = golden_section_max(
+            lambda w: _receptance_at(model, w, station, mounted, t_rows), x[cols - 1], x[cols + 1]
+        )
+        order = np.lexsort((vs, rows))  # per row, its largest refined maximum last
+        last = np.r_[rows[order][1:] != rows[order][:-1], True]
+        r_best, x_best, v_best = rows[order][last], xs[order][last], vs[order][last]
+        better = v_best > best_v[r_best]
+        best_x[r_best[better]] = x_best[better]
+        best_v[r_best[better]] = v_best[better]
+    return np.exp(best_x), best_v
+
+
 def band_peak(
     model: TorsionModel,
     station: str,
@@ -508,15 +596,12 @@ def band_peak(
     mounted: Sequence[Mounted],
     temperature: float,
 ) -> tuple[float, float]:
-    """Largest |R| in the mode's band (physics.md §2) with ``mounted``. [rad/s], [m/N]"""
-    lo, hi = band_edges(model, mode)
-    zmin = smallest_damping_ratio(model, [m.equivalent_damping_ratio(temperature) for m in mounted])
-    return find_peak(
-        lambda x: np.abs(receptance_with_rings(model, x, station, mounted, temperature)),
-        lo,
-        hi,
-        min_damping=zmin,
-    )
+    """Largest |R| in the mode's band (physics.md §2) with ``mounted``. [rad/s], [m/N]
+
+    :func:`band_peaks` at one temperature (one definition of the ring's band peak).
+    """
+    w, p = band_peaks(model, station, mode, mounted, [temperature])
+    return float(w[0]), float(p[0])
 
 
 def attenuation_db(

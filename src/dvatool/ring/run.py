@@ -12,6 +12,7 @@ the unconstrained H-infinity optimum (:func:`dvatool.design.optimise.material_co
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -39,7 +40,15 @@ from dvatool.ring.mounted import (
     size_ring,
     tuned_frequency_hz,
 )
-from dvatool.ring.schema import RingSpec
+from dvatool.ring.schema import AUTO, RingSpec
+from dvatool.ring.worstcase import (
+    RingPart,
+    WorstCase,
+    WorstCaseProblem,
+    continuous_worst,
+    smallest_width,
+    worst_case_design,
+)
 
 MAX_RESIZE = 8  # closest-feasible iterations (inertia that fits <-> tuning for that inertia)
 
@@ -57,27 +66,77 @@ class TemperaturePoint:
 
 
 @dataclass(frozen=True)
+class RingPartDesign:
+    """One sized ring of an absorber (the only one, or one of its ``count`` rings)."""
+
+    name: str  # "A1", or "A1-1", "A1-2", ... for several rings
+    ring: Ring
+    sizing: Sizing
+    absorber: Absorber  # J of the ring, k_a and c_a at its tuning, design temperature
+    tuned_frequency_hz: float
+    loss_factor: float
+    sweep: list[TemperaturePoint] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class TuningSummary:
+    """A ring design in brief: the design-temperature ring beside the worst-case one, or a
+    candidate material of a selection (SI, dB, degC)."""
+
+    material: str
+    tuning: str
+    feasible: bool
+    limits: tuple[str, ...]
+    layer_thickness: tuple[float, ...]  # per ring [m]
+    outer_radius: tuple[float, ...]  # [m]
+    width: tuple[float, ...]  # [m]
+    mass: float  # all rings [kg]
+    tuned_frequency_hz: tuple[float, ...]  # at the design temperature [Hz]
+    attenuation_db: float  # at the design temperature, nominal host [dB]
+    worst: WorstCase
+    outside_data: str = ""  # why the material's data do not cover its use ("" when they do)
+    sweep: tuple[tuple[float, float], ...] = ()  # (T [degC], attenuation [dB])
+    message: str = ""
+
+    @property
+    def eligible(self) -> bool:
+        """Fits and is used inside its data: may head a ranking."""
+        return self.feasible and not self.outside_data
+
+
+@dataclass(frozen=True)
 class RingDesign:
-    """One absorber realised as a ring."""
+    """One absorber realised as one ring or ``count`` rings side by side."""
 
     index: int  # position in config.absorbers
     spec: RingSpec
     ideal: Absorber  # the equal-peak design
-    absorber: Absorber  # the realised absorber: J of the ring, k_a and c_a at the tuning
-    ring: Ring
-    sizing: Sizing
+    absorber: Absorber  # the realised absorber (rings together: J and k_a, c_a summed)
+    ring: Ring  # the (first) ring
+    sizing: Sizing  # of the whole: feasible only when every ring realises its target
     tuned_frequency_hz: float
     loss_factor: float
     attenuation_db: float
-    sweep: list[TemperaturePoint]
+    sweep: list[TemperaturePoint]  # of the (first) ring
     # the unconstrained H-infinity optimum of the same inertia, others installed
     # (:func:`dvatool.design.optimise.material_comparison`)
     loss_factor_needed: float = float("nan")  # 2 zeta of that optimum
     attenuation_unconstrained_db: float = float("nan")  # its attenuation at the design T
     attenuation_lost_db: float = float("nan")  # it minus the ring's
+    material: str = ""  # the elastomer used (the chosen one when selecting)
+    tuning: str = "material-optimum"  # the tuning used
+    worst: WorstCase | None = None  # over the continuous range and the host scatter
+    parts: list[RingPartDesign] = field(default_factory=list)
+    design_temperature_tuning: TuningSummary | None = None  # worst-case tuning only
+    candidates: list[TuningSummary] = field(default_factory=list)  # ranked, when selecting
+    single_ring_worst_db: float | None = None  # count > 1: the best single ring's worst case
+    ideal_attenuation_db: float = float("nan")  # equal-peak ideal, its mode
 
     @property
-    def worst_case(self) -> TemperaturePoint:
+    def worst_case(self) -> WorstCase | TemperaturePoint:
+        """Smallest attenuation over the temperature range (continuous) and the scatter."""
+        if self.worst is not None:
+            return self.worst
         return min(self.sweep, key=lambda p: p.attenuation_db)
 
 
@@ -109,14 +168,17 @@ class RingResult:
     warnings: list[str] = field(default_factory=list)
 
 
-def _constraints(spec: RingSpec) -> RingConstraints:
+def _constraints(spec: RingSpec, max_width: float | None = None) -> RingConstraints:
     return RingConstraints(
         axle_radius=spec.axle_radius,
         max_outer_radius=spec.max_outer_radius,
-        max_width=spec.max_width,
+        max_width=spec.max_width if max_width is None else max_width,
         min_layer_thickness=spec.layer_thickness[0],
         max_layer_thickness=spec.layer_thickness[1],
     )
+
+
+REALISED_TOLERANCE = 0.005  # relative: a ring off its target J_a or tuning by more is infeasible
 
 
 def _tuning(
@@ -136,7 +198,7 @@ def _tuning(
     )
     start = ideal.with_parameters(inertia=inertia, stiffness=float(k_ep), damping=float(c_ep))
     spring = material_spring(material, spec.temperature)
-    if spec.tuning != "equal-peak":
+    if spec.resolved_tuning != "equal-peak":
         start = material_design(
             model,
             start,
@@ -150,18 +212,45 @@ def _tuning(
     return g, tuned_frequency_hz(g, inertia, material, spec.temperature)
 
 
-def _design_one(
+def _shortfall(sizing: Sizing, ring: Ring, inertia: float, g_target: float) -> Sizing:
+    """``sizing`` made infeasible, with the binding constraint and by how much, when the ring
+    misses the target inertia or geometry factor (hence tuning) by more than 0.5 %."""
+    short_j = ring.inertia < inertia * (1.0 - REALISED_TOLERANCE)
+    off_g = abs(ring.geometry.geometry_factor / g_target - 1.0) > REALISED_TOLERANCE
+    if not (short_j or off_g):
+        return sizing
+    g = ring.geometry
+    limits = sizing.limits or ("max_width", "max_outer_radius")
+    if short_j:
+        what = (
+            f"the inertia does not fit: the ring holds J_a = {ring.inertia:.4g} kg m^2, "
+            f"{100 * (1 - ring.inertia / inertia):.1f} % short of the designed {inertia:.4g} "
+            f"(R = {g.outer_radius:.4g} m, L = {g.width:.4g} m); a wider or larger ring, a "
+            "thinner layer or a denser ring metal would be needed"
+        )
+    else:
+        what = (
+            f"the stiffness does not fit: g = {g.geometry_factor:.4g} m^3 against "
+            f"{g_target:.4g} ({100 * (g.geometry_factor / g_target - 1):+.1f} %)"
+        )
+    message = what if not sizing.message or sizing.feasible else sizing.message
+    return replace(sizing, feasible=False, limits=limits, message=message)
+
+
+def _design_temperature_ring(
     model: TorsionModel,
     station: str,
-    index: int,
     spec: RingSpec,
     ideal: Absorber,
-    library: MaterialLibrary,
+    material: Material,
+    metal: Material,
     others: list[Mounted],
-) -> tuple[Ring, Sizing, Absorber, float, float]:
-    material, metal = library[spec.material], library[spec.ring_material]
+) -> tuple[Ring, Sizing]:
+    """The material-optimum (or equal-peak) ring at the design temperature, or the closest
+    feasible one (the largest inertia that fits, re-tuned for it)."""
     constraints = _constraints(spec)
     inertia = ideal.inertia
+    g = float("nan")
     for _ in range(MAX_RESIZE):
         g, f_a = _tuning(model, station, ideal, inertia, spec, material, others)
         modulus = float(material.storage_modulus(f_a, spec.temperature))
@@ -170,37 +259,235 @@ def _design_one(
         if sizing.feasible or abs(ring.inertia - inertia) <= 1e-6 * inertia:
             break
         inertia = ring.inertia  # closest feasible: tune again for the inertia that fits
-    if not sizing.feasible and ring.inertia < ideal.inertia * (1 - 1e-6):
-        g = ring.geometry
-        sizing = replace(
-            sizing,
-            message=(
-                f"the inertia does not fit: at the tuning the ring needs R = "
-                f"{g.outer_radius:.4g} m, and max_width then holds J_a = {ring.inertia:.4g} "
-                f"kg m^2 ({100 * ring.inertia / ideal.inertia:.0f} % of the designed "
-                f"{ideal.inertia:.4g}); a wider or larger ring, a thinner layer or a denser ring "
-                "metal would be needed"
-            ),
-        )
-    f_a = ring.tuned_frequency_hz(spec.temperature)
-    g_star = ring.complex_stiffness(f_a, spec.temperature)
+    # the ring must realise the DESIGNED absorber, not the reduced one it was re-tuned for
+    return ring, _shortfall(sizing, ring, ideal.inertia, g)
+
+
+def _part(name: str, ideal: Absorber, ring: Ring, sizing: Sizing, temperature: float):
+    f_a = ring.tuned_frequency_hz(temperature)
+    g_star = ring.complex_stiffness(f_a, temperature)
     stiffness = float(np.real(g_star))
     eta = float(np.imag(g_star) / np.real(g_star))
     realised = ideal.with_parameters(
+        name=name,
         inertia=ring.inertia,
         stiffness=stiffness,
         damping=eta * stiffness / (TWO_PI * f_a),
         loss_factor=0.0,
     )
-    return ring, sizing, realised, f_a, eta
+    return RingPartDesign(name, ring, sizing, realised, f_a, eta)
 
 
-def _sweep_temperatures(spec: RingSpec) -> list[float]:
+def _size_parts(
+    parts: tuple[RingPart, ...],
+    spec: RingSpec,
+    ideal: Absorber,
+    metal: Material,
+    feasible: bool,
+) -> list[RingPartDesign]:
+    """Rings of the worst-case parts: each sized inside its share of ``max_width``."""
+    base = _constraints(spec)
+    widths = smallest_width(
+        np.array([p.inertia for p in parts]),
+        np.array([p.geometry_factor for p in parts]),
+        metal.density,
+        base,
+    )
+    if not np.all(np.isfinite(widths)):
+        widths = np.full(len(parts), spec.max_width / len(parts))
+    budget = widths * max(spec.max_width / float(np.sum(widths)), 1.0)
+    out = []
+    target = ideal.inertia / len(parts) if not feasible else None
+    for k, (p, w) in enumerate(zip(parts, budget, strict=True)):
+        name = ideal.name if len(parts) == 1 else f"{ideal.name}-{k + 1}"
+        f_a = tuned_frequency_hz(p.geometry_factor, p.inertia, p.material, spec.temperature)
+        modulus = float(p.material.storage_modulus(f_a, spec.temperature))
+        cons = _constraints(spec, min(float(w) * (1 + 1e-9), spec.max_width))
+        sizing = size_ring(p.inertia, p.geometry_factor * modulus, modulus, metal.density, cons)
+        ring = Ring(sizing.geometry, p.material, metal)
+        sizing = _shortfall(
+            sizing, ring, p.inertia if target is None else target, p.geometry_factor
+        )
+        if len(parts) > 1:  # a share of max_width is not the config's limit
+            limits = tuple(x for x in sizing.limits if x != "max_width")
+            if float(np.sum(budget)) >= spec.max_width * (1 - 1e-6):
+                limits = ("max_width", *limits)
+            sizing = replace(sizing, limits=limits)
+        out.append(_part(name, ideal, ring, sizing, spec.temperature))
+    return out
+
+
+def _whole(ideal: Absorber, parts: list[RingPartDesign]) -> tuple[Absorber, Sizing]:
+    """The absorber the parts make together (J, k_a and c_a summed) and the whole's sizing."""
+    if len(parts) == 1:
+        return parts[0].absorber, parts[0].sizing
+    absorber = ideal.with_parameters(
+        inertia=sum(p.absorber.inertia for p in parts),
+        stiffness=sum(p.absorber.stiffness for p in parts),
+        damping=sum(p.absorber.damping for p in parts),
+        loss_factor=0.0,
+    )
+    limits = tuple(dict.fromkeys(x for p in parts for x in p.sizing.limits))
+    bad = [p for p in parts if not p.sizing.feasible]
+    message = "; ".join(f"{p.name}: {p.sizing.message}" for p in bad if p.sizing.message)
+    total = absorber.inertia
+    if total < ideal.inertia * (1 - REALISED_TOLERANCE):
+        message = (
+            f"the inertia does not fit: the {len(parts)} rings hold J_a = {total:.4g} kg m^2, "
+            f"{100 * (1 - total / ideal.inertia):.1f} % short of the designed "
+            f"{ideal.inertia:.4g}" + (f"; {message}" if message else "")
+        )
+    feasible = not bad and total >= ideal.inertia * (1 - REALISED_TOLERANCE)
+    geometry = parts[0].sizing.geometry
+    return absorber, Sizing(geometry, feasible, limits, message)
+
+
+def _sweep_temperatures(spec: RingSpec, extra: Sequence[float] = ()) -> list[float]:
     if spec.temperature_range is None:
         return [spec.temperature]
     lo, hi = spec.temperature_range
     grid = np.linspace(lo, hi, max(spec.temperature_points, 2))
-    return sorted({*map(float, grid), float(spec.temperature)})
+    return sorted({*map(float, grid), float(spec.temperature), *map(float, extra)})
+
+
+def _outside_data(spec: RingSpec, parts: Sequence[RingPartDesign]) -> list[str]:
+    """Where the parts use their material beyond its stated data (ends and design T)."""
+    out: list[str] = []
+    temps = (
+        _sweep_temperatures(spec)
+        if spec.temperature_range is None
+        else sorted({*spec.temperature_range, spec.temperature})
+    )
+    for p in parts:
+        for t in temps:
+            out += p.ring.material.outside_range(p.ring.tuned_frequency_hz(t), t)
+    return out
+
+
+def _candidate_names(spec: RingSpec, library: MaterialLibrary) -> list[str]:
+    if isinstance(spec.material, list):
+        return list(dict.fromkeys(spec.material))
+    if spec.material == AUTO:
+        return [n for n, m in library.materials.items() if m.kind == "elastomer"]
+    return [spec.material]
+
+
+def _summary(
+    material: str,
+    tuning: str,
+    parts: list[RingPartDesign],
+    sizing: Sizing,
+    problem: WorstCaseProblem,
+    spec: RingSpec,
+    *,
+    sweep: bool = False,
+) -> TuningSummary:
+    """A design in brief: its dimensions, dB at the design T, continuous worst case."""
+    mounted = [p.ring.mounted(p.absorber) for p in parts]
+    worst = continuous_worst(
+        lambda t: problem.attenuation_with(mounted, t),
+        problem.bounds,
+        problem.search_temperatures(),
+        sampled=lambda t: problem.attenuations_with(mounted, t),
+    )
+    nominal = problem.nominal_attenuation(mounted, spec.temperature)
+    curve: tuple[tuple[float, float], ...] = ()
+    if sweep:
+        curve = tuple(
+            (t, problem.nominal_attenuation(mounted, t))
+            for t in _sweep_temperatures(spec, [worst.temperature])
+        )
+    outside = _outside_data(spec, parts)
+    return TuningSummary(
+        material=material,
+        tuning=tuning,
+        feasible=sizing.feasible,
+        limits=tuple(sizing.limits),
+        layer_thickness=tuple(p.ring.geometry.layer_thickness for p in parts),
+        outer_radius=tuple(p.ring.geometry.outer_radius for p in parts),
+        width=tuple(p.ring.geometry.width for p in parts),
+        mass=float(sum(p.ring.mass for p in parts)),
+        tuned_frequency_hz=tuple(p.tuned_frequency_hz for p in parts),
+        attenuation_db=nominal,
+        worst=worst,
+        outside_data=outside[0] if outside else "",
+        sweep=curve,
+        message=sizing.message,
+    )
+
+
+def _rank_key(s: TuningSummary) -> tuple:
+    """Eligible first, then worst-case dB, dB at the design temperature, ring mass."""
+    return (not s.eligible, -round(s.worst.attenuation_db, 6), -round(s.attenuation_db, 6), s.mass)
+
+
+@dataclass
+class _Built:
+    material: str
+    parts: list[RingPartDesign]
+    absorber: Absorber
+    sizing: Sizing
+    summary: TuningSummary
+    single_ring_worst_db: float | None = None
+    design_temperature: TuningSummary | None = None
+
+
+def _design_candidate(
+    model: TorsionModel,
+    station: str,
+    spec: RingSpec,
+    ideal: Absorber,
+    material: Material,
+    metal: Material,
+    others: list[Mounted],
+    problem: WorstCaseProblem,
+    *,
+    full: bool,
+) -> _Built:
+    """The ring(s) of one elastomer under the spec's tuning; ``full`` adds the
+    design-temperature ring beside a worst-case design (and the sweep curves)."""
+    tuning = spec.resolved_tuning
+    dt_ring: tuple[Ring, Sizing] | None = None
+    if tuning != "worst-case" or full:
+        dt_ring = _design_temperature_ring(model, station, spec, ideal, material, metal, others)
+    single_worst = None
+    if tuning == "worst-case":
+        cons = _constraints(spec)
+        starts = [] if dt_ring is None else [dt_ring[0].geometry.geometry_factor]
+        wc = worst_case_design(
+            problem,
+            material,
+            ideal.inertia,
+            metal.density,
+            cons,
+            count=spec.count,
+            starts=starts,
+        )
+        parts = _size_parts(wc.parts, spec, ideal, metal, wc.feasible)
+        single_worst = wc.single_ring_worst_db if spec.count > 1 else None
+    else:
+        assert dt_ring is not None
+        parts = [_part(ideal.name, ideal, dt_ring[0], dt_ring[1], spec.temperature)]
+    absorber, sizing = _whole(ideal, parts)
+    summary = _summary(material.name, tuning, parts, sizing, problem, spec, sweep=full)
+    design_t = None
+    if tuning == "worst-case" and dt_ring is not None:
+        dt_part = _part(ideal.name, ideal, dt_ring[0], dt_ring[1], spec.temperature)
+        design_t = _summary(
+            material.name,
+            "material-optimum",
+            [dt_part],
+            dt_part.sizing,
+            problem,
+            spec,
+            sweep=full,
+        )
+        if design_t.worst.attenuation_db > summary.worst.attenuation_db and spec.count == 1:
+            # the worst-case search is never to give less than the design-temperature ring
+            parts = [dt_part]
+            absorber, sizing = _whole(ideal, parts)
+            summary = replace(design_t, tuning="worst-case")
+    return _Built(material.name, parts, absorber, sizing, summary, single_worst, design_t)
 
 
 def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") -> RingResult:
@@ -213,7 +500,7 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
     station = response_station(config)
     ideal_absorbers, warnings = design_absorbers(config, model, file)
     ideal = evaluate(model, ideal_absorbers, station, config.name or "")
-    mounted = [Mounted(a) for a in ideal_absorbers]
+    installed: list[list[Mounted]] = [[Mounted(a)] for a in ideal_absorbers]
     specs = [(i, s.ring) for i, s in enumerate(config.absorbers) if s.ring is not None]
     if not specs:
         raise ConfigError(
@@ -227,23 +514,66 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
             f"rings have different design temperatures {sorted(temps)} degC; the wheelset is "
             f"evaluated at {temperature:g} degC (the first ring's)"
         )
-    built: dict[int, tuple[Ring, Sizing, Absorber, float, float]] = {}
+    ideal_db = {m.mode: m.attenuation_db for m in ideal.modes}
+    built: dict[int, _Built] = {}
+    ranked: dict[int, list[TuningSummary]] = {}
     for i, spec in specs:
-        others = [m for j, m in enumerate(mounted) if j != i]
-        ring, sizing, realised, f_a, eta = _design_one(
-            model, station, i, spec, ideal_absorbers[i], library, others
+        others = [m for j, ms in enumerate(installed) if j != i for m in ms]
+        a = ideal_absorbers[i]
+        metal = library[spec.ring_material]
+        problem = WorstCaseProblem(
+            model,
+            station,
+            a,
+            others,
+            spec.temperature_range,
+            spec.temperature,
+            spec.frequency_scatter,
         )
-        mounted[i] = ring.mounted(realised)
-        built[i] = (ring, sizing, realised, f_a, eta)
-        name = ideal_absorbers[i].name
-        for problem in ring.material.outside_range(f_a, spec.temperature):
-            warnings.append(f"{name}: material {spec.material}: {problem}")
-        if not sizing.feasible:
-            binding = ", ".join(sizing.limits)
+        names = _candidate_names(spec, library)
+        selecting = spec.selecting
+        candidates = [
+            _design_candidate(
+                model, station, spec, a, library[n], metal, others, problem, full=not selecting
+            )
+            for n in names
+        ]
+        order = sorted(range(len(candidates)), key=lambda k: _rank_key(candidates[k].summary))
+        chosen = candidates[order[0]]
+        if selecting:
+            ranked[i] = [candidates[k].summary for k in order]
+            chosen = _design_candidate(
+                model,
+                station,
+                spec,
+                a,
+                library[chosen.material],
+                metal,
+                others,
+                problem,
+                full=True,
+            )
+            top = ranked[i][0]
+            if not top.eligible:
+                why = "fits" if not top.feasible else "is used inside its data range"
+                warnings.append(
+                    f"{a.name}: no candidate material {why}; {chosen.material} is the best of "
+                    "those that remain (see the ranking)"
+                )
+        built[i] = chosen
+        installed[i] = [p.ring.mounted(p.absorber) for p in chosen.parts]
+        for p in chosen.parts:
+            for problem_text in p.ring.material.outside_range(
+                p.tuned_frequency_hz, spec.temperature
+            ):
+                warnings.append(f"{p.name}: material {chosen.material}: {problem_text}")
+        if not chosen.sizing.feasible:
+            binding = ", ".join(chosen.sizing.limits)
             warnings.append(
-                f"{name}: no ring meets the targets ({binding} binds): {sizing.message}"
+                f"{a.name}: no ring meets the targets ({binding} binds): {chosen.sizing.message}"
             )
 
+    mounted = [m for ms in installed for m in ms]
     targeted = [m.mode for m in ideal.modes]
     no_abs = {m: band_peak(model, station, m, (), temperature)[1] for m in targeted}
 
@@ -267,51 +597,83 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
     by_mode = {m.mode: m.attenuation_db for m in modes}
     designs = []
     for i, spec in specs:
-        ring, sizing, realised, f_a, eta = built[i]
-        vs_free = material_comparison(
-            model,
-            [m.absorber for m in mounted],
-            i,
-            station,
-            springs=[m.ring_spring(spec.temperature) for m in mounted],
-        )
-        sweep = []
-        outside = []
-        for t in _sweep_temperatures(spec):
-            f_t = ring.tuned_frequency_hz(t)
-            g_t = ring.material.complex_modulus(f_t, t)
-            att = by_mode[realised.mode] if t == temperature else attenuation(realised.mode, t)
-            sweep.append(
-                TemperaturePoint(
-                    temperature=t,
-                    tuned_frequency_hz=f_t,
-                    storage_modulus=float(np.real(g_t)),
-                    loss_factor=float(np.imag(g_t) / np.real(g_t)),
-                    stiffness=float(np.real(g_t)) * ring.geometry.geometry_factor,
-                    attenuation_db=att,
-                )
+        b = built[i]
+        a = ideal_absorbers[i]
+        first = b.parts[0]
+        compare = len(b.parts) == 1
+        if compare:
+            own = [p.ring.mounted(p.absorber) for p in b.parts]
+            rest = [m for j, ms in enumerate(installed) if j != i for m in ms]
+            everything = [*rest, *own]
+            vs_free = material_comparison(
+                model,
+                [m.absorber for m in everything],
+                len(everything) - 1,
+                station,
+                springs=[m.ring_spring(spec.temperature) for m in everything],
             )
-            outside += ring.material.outside_range(f_t, t)
+        worst = b.summary.worst
+        sweep_t = _sweep_temperatures(spec, [worst.temperature] if spec.temperature_range else [])
+        att_t = {
+            t: by_mode[a.mode] if t == temperature else attenuation(a.mode, t) for t in sweep_t
+        }
+        parts = []
+        outside: list[str] = []
+        for p in b.parts:
+            points = []
+            for t in sweep_t:
+                f_t = p.ring.tuned_frequency_hz(t)
+                g_t = p.ring.material.complex_modulus(f_t, t)
+                points.append(
+                    TemperaturePoint(
+                        temperature=t,
+                        tuned_frequency_hz=f_t,
+                        storage_modulus=float(np.real(g_t)),
+                        loss_factor=float(np.imag(g_t) / np.real(g_t)),
+                        stiffness=float(np.real(g_t)) * p.ring.geometry.geometry_factor,
+                        attenuation_db=att_t[t],
+                    )
+                )
+                outside += p.ring.material.outside_range(f_t, t)
+            parts.append(replace(p, sweep=points))
         if outside:
             warnings.append(
-                f"{realised.name}: material {spec.material} is used outside its stated data "
+                f"{a.name}: material {b.material} is used outside its stated data "
                 f"range over the temperature sweep ({outside[0]}; {len(outside)} point(s))"
             )
+        if b.single_ring_worst_db is not None:
+            gain = worst.attenuation_db - b.single_ring_worst_db
+            if gain < 0.05:
+                warnings.append(
+                    f"{a.name}: {spec.count} rings do not beat one ring "
+                    f"({worst.attenuation_db:.2f} dB against {b.single_ring_worst_db:.2f} dB "
+                    "worst case)"
+                )
         designs.append(
             RingDesign(
                 index=i,
                 spec=spec,
-                ideal=ideal_absorbers[i],
-                absorber=realised,
-                ring=ring,
-                sizing=sizing,
-                tuned_frequency_hz=f_a,
-                loss_factor=eta,
-                attenuation_db=by_mode[realised.mode],
-                sweep=sweep,
-                loss_factor_needed=vs_free.loss_factor_needed,
-                attenuation_unconstrained_db=vs_free.attenuation_unconstrained_db,
-                attenuation_lost_db=vs_free.attenuation_lost_db,
+                ideal=a,
+                absorber=b.absorber,
+                ring=first.ring,
+                sizing=b.sizing,
+                tuned_frequency_hz=first.tuned_frequency_hz,
+                loss_factor=first.loss_factor,
+                attenuation_db=by_mode[a.mode],
+                sweep=parts[0].sweep,
+                loss_factor_needed=vs_free.loss_factor_needed if compare else float("nan"),
+                attenuation_unconstrained_db=(
+                    vs_free.attenuation_unconstrained_db if compare else float("nan")
+                ),
+                attenuation_lost_db=vs_free.attenuation_lost_db if compare else float("nan"),
+                material=b.material,
+                tuning=spec.resolved_tuning,
+                worst=worst,
+                parts=parts,
+                design_temperature_tuning=b.design_temperature,
+                candidates=ranked.get(i, []),
+                single_ring_worst_db=b.single_ring_worst_db,
+                ideal_attenuation_db=ideal_db.get(a.mode, float("nan")),
             )
         )
     return RingResult(

@@ -16,11 +16,20 @@ if TYPE_CHECKING:
     from dvatool.config import Config
 
 
-RingTuning = Literal["material-optimum", "equal-peak"]
+RingTuning = Literal["worst-case", "material-optimum", "equal-peak"]
+MAX_RINGS = 4
+AUTO = "auto"  # every elastomer of the library
+
+
+class RingRobustSpec(Section):
+    """``robust = { frequency_scatter = 0.05 }`` of a ring: the worst case is also over the host
+    torsional frequencies scaled by 1 +/- this."""
+
+    frequency_scatter: Positive  # -, relative
 
 
 class RingSpec(Section):
-    material: Text  # elastomer of the layer
+    material: Text | list[Text]  # elastomer of the layer, "auto" or a list to choose from
     ring_material: Text = "steel"  # metal of the two half-rings
     axle_radius: Positive  # m, r_i
     max_outer_radius: Positive  # m, clearance for R
@@ -29,7 +38,29 @@ class RingSpec(Section):
     temperature: Number = 20.0  # degC, design temperature
     temperature_range: tuple[Number, Number] | None = None  # degC, service range
     temperature_points: PositiveInt = 15  # points of the temperature sweep
-    tuning: RingTuning = "material-optimum"
+    tuning: RingTuning | None = None  # default: worst-case with a temperature_range
+    count: PositiveInt = 1  # rings side by side sharing the absorber's inertia (1-4)
+    robust: RingRobustSpec | None = None  # host frequency scatter (worst-case tuning)
+
+    @property
+    def resolved_tuning(self) -> str:
+        """The tuning used: as given, else worst-case with a temperature range or a scatter,
+        else material-optimum."""
+        if self.tuning is not None:
+            return self.tuning
+        if self.temperature_range is not None or self.robust is not None:
+            return "worst-case"
+        return "material-optimum"
+
+    @property
+    def frequency_scatter(self) -> float:
+        """delta of the host scatter, 0 without ``robust``. [-]"""
+        return 0.0 if self.robust is None else self.robust.frequency_scatter
+
+    @property
+    def selecting(self) -> bool:
+        """A material to choose (``"auto"`` or a list), not one given."""
+        return isinstance(self.material, list) or self.material == AUTO
 
 
 def ring_problems(config: Config) -> list[Problem]:
@@ -66,6 +97,43 @@ def ring_problems(config: Config) -> list[Problem]:
                 )
             )
         out += range_problems(f"{where}.temperature_range", ring.temperature_range, "the range")
+        if ring.count > MAX_RINGS:
+            out.append(
+                Problem(
+                    f"{where}.count",
+                    f"must be 1-{MAX_RINGS} rings side by side (got {ring.count})",
+                )
+            )
+        if ring.count > 1 and ring.resolved_tuning != "worst-case":
+            out.append(
+                Problem(
+                    f"{where}.count",
+                    "several rings are tuned jointly by the worst-case tuning: use tuning = "
+                    f'"worst-case" (got count = {ring.count} with tuning = '
+                    f'"{ring.resolved_tuning}")',
+                )
+            )
+        if ring.robust is not None:
+            if ring.resolved_tuning != "worst-case":
+                out.append(
+                    Problem(
+                        f"{where}.robust",
+                        f"the host scatter is part of the worst-case tuning: use tuning = "
+                        f'"worst-case" (got "{ring.resolved_tuning}")',
+                    )
+                )
+            elif ring.robust.frequency_scatter > 0.5:
+                out.append(
+                    Problem(
+                        f"{where}.robust.frequency_scatter",
+                        "must be <= 0.5 (a relative scatter, 0.05 = 5 %) "
+                        f"(got {show_value(ring.robust.frequency_scatter)})",
+                    )
+                )
+        if isinstance(ring.material, list) and not ring.material:
+            out.append(
+                Problem(f"{where}.material", 'must name at least one elastomer (or be "auto")')
+            )
         if ring.temperature <= -273.15:
             out.append(
                 Problem(
@@ -85,8 +153,23 @@ def ring_material_problems(config: Config, kinds: dict[str, str]) -> list[Proble
     for i, a in enumerate(config.absorbers):
         if a.ring is None:
             continue
-        for key, want in (("material", "elastomer"), ("ring_material", "metal")):
-            value = getattr(a.ring, key)
+        elastomers = sorted(n for n, k in kinds.items() if k == "elastomer")
+        material = a.ring.material
+        if material == AUTO and not elastomers:
+            out.append(
+                Problem(
+                    f"absorbers[{i}].ring.material",
+                    '"auto" chooses among the elastomers of the library, and it has none; add '
+                    'one ([materials.NAME] with kind = "elastomer", or --materials FILE)',
+                )
+            )
+        checks = []
+        if isinstance(material, list):
+            checks += [(f"material[{k}]", v, "elastomer") for k, v in enumerate(material)]
+        elif material != AUTO:
+            checks.append(("material", material, "elastomer"))
+        checks.append(("ring_material", a.ring.ring_material, "metal"))
+        for key, value, want in checks:
             path = f"absorbers[{i}].ring.{key}"
             choices = sorted(n for n, k in kinds.items() if k == want)
             if value not in kinds:

@@ -1,0 +1,526 @@
+"""Worst-case tuning of viscoelastic rings over a service temperature range (docs/ring.md).
+
+A ring's stiffness is ``g G*(f, T)`` (:mod:`dvatool.ring.mounted`): once the geometry (hence
+the geometry factor g and the inertia J) is chosen, temperature moves its tuning and its damping
+with the elastomer's G'(f, T) and eta(f, T). The worst-case ("minimax") design chooses the rings
+that **maximise the smallest attenuation** of their mode over ``[T_low, T_high]`` (and over the
+host frequency scatter ``s in [1 - delta, 1 + delta]`` when given), the robust tuning of the
+tuned-mass-damper literature (Zuo & Nayfeh 2005, doi:10.1115/1.1924647; several absorbers spread
+in frequency: Yamaguchi & Harnpornchai 1993, doi:10.1016/0022-460X(93)90255-Q).
+
+Design variables. The absorber's inertia J_a is the target (its ``inertia_ratio``); a ring of
+inertia J and geometry factor g is realisable inside the clearances when some layer thickness h
+gives a width ``L = g c(h) / (4 pi) <= max_width`` and an outer radius ``R <= max_outer_radius``
+with ``J = 1/2 rho pi L (R^4 - r_o^4)`` (physics.md §3); the dynamics depend on (J, g) only.
+So one ring has one free variable, log g, on the interval where J_a fits
+(:func:`largest_inertia` is non-decreasing in g, so that set is ``[g_lo, g_max]``); N rings side
+by side have 2N - 1: each ring's ``log(g_i / J_i)`` (its tuning) and the split of J_a, with
+the widths adding up within ``max_width`` (:func:`smallest_width`).
+
+Search. The minimum over T is taken on a set of sample temperatures during the search and
+refined over the continuous range afterwards (bounded scalar minimisation of attenuation(T)
+around every sampled local minimum, :func:`continuous_worst`); a worst temperature found between
+the samples is added to them and the search repeated (an exchange method for the semi-infinite
+minimax problem). One ring: a coarse grid over the feasible log g, then a bounded scalar
+maximisation of the sampled worst case between the grid neighbours of the best point. N rings: a
+coarse grid over the centre and spread of the rings' tunings (equal split) and Nelder-Mead on
+all 2N - 1 variables with a penalty for width beyond ``max_width``.
+
+Every attenuation is :func:`dvatool.ring.mounted.band_peak`'s (physics.md §2), the shared
+definition of ``dvatool ring``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from dvatool.design.absorber import Absorber
+from dvatool.design.optimise.problem import scaled_model, scatter_scales
+from dvatool.materials.models import Material
+from dvatool.model.wheelset import TorsionModel
+from dvatool.ring.mounted import (
+    Mounted,
+    RingConstraints,
+    band_peak,
+    band_peaks,
+    half_rings_inertia,
+    layer_compliance_factor,
+)
+
+SEARCH_TEMPERATURES = 7  # sample temperatures of the search (the design temperature is added)
+SCATTER_POINTS = 3  # host frequency scalings 1 - delta, 1, 1 + delta
+GRID_POINTS = 13  # coarse grid of one ring's log g
+MAX_EXCHANGES = 3  # worst temperatures found between the samples and added to them
+THICKNESS_POINTS = 400  # layer thicknesses scanned by the feasibility functions
+WORST_XTOL = 0.01  # degC, continuous worst-case refinement
+PENALTY_DB = 200.0  # dB per max_width of excess width (N rings)
+
+
+# --------------------------------------------------------------------------------------------
+# Feasibility of (J, g) inside the clearances (pure, vectorised over g)
+# --------------------------------------------------------------------------------------------
+
+
+def _thicknesses(cons: RingConstraints) -> np.ndarray:
+    if cons.max_layer_thickness == cons.min_layer_thickness:
+        return np.array([cons.min_layer_thickness])
+    return np.geomspace(cons.min_layer_thickness, cons.max_layer_thickness, THICKNESS_POINTS)
+
+
+def largest_inertia(
+    geometry_factor_m3: np.ndarray, density: float, cons: RingConstraints
+) -> np.ndarray:
+    """Largest J of a ring of geometry factor g inside the clearances. [kg m^2]
+
+    Over the allowed layer thicknesses h, ``L = g c(h) / (4 pi) <= max_width`` and
+    ``R = max_outer_radius``: ``J = 1/2 rho pi L (R_max^4 - r_o^4)`` (physics.md §3); 0 where no
+    thickness fits. Non-decreasing in g.
+
+    Parameters
+    ----------
+    geometry_factor_m3 : g. [m^3]
+    density : rho of the ring metal. [kg/m^3]
+    cons : the clearances.
+    """
+    g = np.asarray(geometry_factor_m3, dtype=float)[..., None]
+    h = _thicknesses(cons)
+    width = g * layer_compliance_factor(cons.axle_radius, h) / (4.0 * np.pi)
+    bore = cons.axle_radius + h
+    j = half_rings_inertia(density, width, bore, np.maximum(cons.max_outer_radius, bore))
+    return np.max(np.where(width <= cons.max_width, j, 0.0), axis=-1)
+
+
+def smallest_width(
+    inertia: np.ndarray, geometry_factor_m3: np.ndarray, density: float, cons: RingConstraints
+) -> np.ndarray:
+    """Narrowest ring of inertia J and geometry factor g with R <= max_outer_radius. [m]
+
+    ``L = g c(h) / (4 pi)`` grows with h, so it is the thinnest allowed layer whose ring holds J
+    at ``R = max_outer_radius``; inf where none does.
+    """
+    j = np.asarray(inertia, dtype=float)[..., None]
+    g = np.asarray(geometry_factor_m3, dtype=float)[..., None]
+    h = _thicknesses(cons)
+    width = g * layer_compliance_factor(cons.axle_radius, h) / (4.0 * np.pi)
+    bore = cons.axle_radius + h
+    cap = half_rings_inertia(density, width, bore, np.maximum(cons.max_outer_radius, bore))
+    return np.min(np.where(cap >= j, width, np.inf), axis=-1)
+
+
+def largest_geometry_factor(cons: RingConstraints) -> float:
+    """g of the widest ring on the thinnest layer, ``4 pi max_width / c(h_min)``. [m^3]"""
+    c = layer_compliance_factor(cons.axle_radius, cons.min_layer_thickness)
+    return float(4.0 * np.pi * cons.max_width / c)
+
+
+def fitting_scale_range(
+    inertia: float, density: float, cons: RingConstraints
+) -> tuple[float, float] | None:
+    """``[g_lo, g_max]``: the geometry factors of rings that hold ``inertia`` inside the
+    clearances (None when none does). [m^3]"""
+    from scipy.optimize import brentq
+
+    g_max = largest_geometry_factor(cons)
+    if largest_inertia(g_max, density, cons) < inertia:
+        return None
+    lo = g_max
+    while largest_inertia(lo, density, cons) >= inertia and lo > 1e-12 * g_max:
+        lo /= 2.0
+    if lo <= 1e-12 * g_max:
+        return lo, g_max
+
+    def gap(x: float) -> float:
+        return float(largest_inertia(np.exp(x), density, cons) - inertia)
+
+    x = brentq(lambda x: gap(x) if gap(x) < 0 else max(gap(x), 1e-30), np.log(lo), np.log(g_max))
+    # the feasible side of the root
+    g_lo = float(np.exp(x))
+    while largest_inertia(g_lo, density, cons) < inertia:
+        g_lo *= 1.0 + 1e-9
+    return g_lo, g_max
+
+
+# --------------------------------------------------------------------------------------------
+# Attenuation of a set of rings over temperature and host scatter
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RingPart:
+    """One ring of an absorber: elastomer, inertia J [kg m^2] and geometry factor g [m^3]."""
+
+    material: Material
+    inertia: float
+    geometry_factor: float
+
+
+@dataclass(frozen=True)
+class WorstCase:
+    """Smallest attenuation of a mode over the temperature range and the host scatter."""
+
+    attenuation_db: float  # [dB]
+    temperature: float  # where [degC]
+    frequency_scale: float = 1.0  # host scale s there [-]
+    evaluations: int = 0  # band-peak evaluations spent by the refinement
+
+
+@dataclass
+class WorstCaseProblem:
+    """The attenuation of ``mode`` by rings replacing one absorber, the others installed.
+
+    ``attenuation(parts, T)`` is the smallest over the host scalings of
+    ``20 log10(peak without / peak with)`` (:func:`dvatool.ring.mounted.band_peak`), every
+    absorber installed, the rings' spring ``g G*(f, T)``.
+
+    Parameters
+    ----------
+    model : the wheelset.
+    station : response station.
+    absorber : the absorber the rings realise (name, mode, station).
+    others : every other absorber as installed (rings or constant springs).
+    temperature_range : ``(T_low, T_high)`` [degC]; None: the design temperature only.
+    design_temperature : [degC]
+    frequency_scatter : delta of the host scatter [-] (0: none).
+    """
+
+    model: TorsionModel
+    station: str
+    absorber: Absorber
+    others: Sequence[Mounted]
+    temperature_range: tuple[float, float] | None
+    design_temperature: float
+    frequency_scatter: float = 0.0
+    evaluations: int = 0
+    _hosts: list[tuple[float, TorsionModel, float]] = field(default_factory=list, repr=False)
+
+    def __post_init__(self) -> None:
+        scales = scatter_scales(self.frequency_scatter, SCATTER_POINTS)
+        for s in scales:
+            host = self.model if s == 1.0 else scaled_model(self.model, float(s))
+            p0 = band_peak(host, self.station, self.absorber.mode, (), self.design_temperature)[1]
+            self._hosts.append((float(s), host, p0))
+        self._nominal = band_peak(
+            self.model, self.station, self.absorber.mode, (), self.design_temperature
+        )[1]
+
+    def nominal_attenuation(self, mounted: Sequence[Mounted], temperature: float) -> float:
+        """Attenuation [dB] on the nominal host at ``temperature`` [degC] with ``mounted``
+        (the others added)."""
+        installed = [*self.others, *mounted]
+        p1 = band_peak(self.model, self.station, self.absorber.mode, installed, temperature)[1]
+        self.evaluations += 1
+        return float(20.0 * np.log10(self._nominal / p1))
+
+    @property
+    def bounds(self) -> tuple[float, float]:
+        """The temperature interval [degC]."""
+        if self.temperature_range is None:
+            return self.design_temperature, self.design_temperature
+        return float(self.temperature_range[0]), float(self.temperature_range[1])
+
+    def search_temperatures(self) -> list[float]:
+        """Sample temperatures of the search: evenly over the range, the design one added."""
+        lo, hi = self.bounds
+        grid = np.linspace(lo, hi, SEARCH_TEMPERATURES) if hi > lo else np.array([lo])
+        return sorted({*map(float, grid), float(self.design_temperature)})
+
+    def mounted(self, parts: Sequence[RingPart]) -> list[Mounted]:
+        """The rings as absorbers on the model (named ``A1``, or ``A1-1``, ``A1-2``, ...)."""
+        a = self.absorber
+        out = []
+        for k, p in enumerate(parts):
+            name = a.name if len(parts) == 1 else f"{a.name}-{k + 1}"
+            out.append(
+                Mounted(
+                    a.with_parameters(name=name, inertia=p.inertia), p.material, p.geometry_factor
+                )
+            )
+        return out
+
+    def attenuations_with(
+        self, mounted: Sequence[Mounted], temperatures: Sequence[float]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(attenuation [dB], host scale s [-]) of the worst host at each of ``temperatures``
+        [degC] (n_T,) with the absorbers ``mounted`` (the others added)."""
+        installed = [*self.others, *mounted]
+        temps = np.asarray(temperatures, dtype=float)
+        worst, where = np.full(temps.size, np.inf), np.ones(temps.size)
+        for s, host, p0 in self._hosts:
+            p1 = band_peaks(host, self.station, self.absorber.mode, installed, temps)[1]
+            self.evaluations += temps.size
+            att = 20.0 * np.log10(p0 / p1)
+            where = np.where(att < worst, s, where)
+            worst = np.minimum(att, worst)
+        return worst, where
+
+    def attenuation_with(
+        self, mounted: Sequence[Mounted], temperature: float
+    ) -> tuple[float, float]:
+        """:meth:`attenuations_with` at one temperature [degC]."""
+        att, s = self.attenuations_with(mounted, [temperature])
+        return float(att[0]), float(s[0])
+
+    def attenuation(self, parts: Sequence[RingPart], temperature: float) -> float:
+        """Worst-host attenuation [dB] of the rings ``parts`` at ``temperature`` [degC]."""
+        return self.attenuation_with(self.mounted(parts), temperature)[0]
+
+    def sampled_worst(self, parts: Sequence[RingPart], temperatures: Sequence[float]) -> float:
+        """Smallest attenuation over the sample ``temperatures``. [dB]"""
+        return float(np.min(self.attenuations_with(self.mounted(parts), temperatures)[0]))
+
+    def worst(
+        self, parts: Sequence[RingPart], temperatures: Sequence[float] | None = None
+    ) -> WorstCase:
+        """The worst case over the continuous range (:func:`continuous_worst`)."""
+        mounted = self.mounted(parts)
+        return continuous_worst(
+            lambda t: self.attenuation_with(mounted, t),
+            self.bounds,
+            self.search_temperatures() if temperatures is None else temperatures,
+            sampled=lambda t: self.attenuations_with(mounted, t),
+        )
+
+
+def continuous_worst(
+    attenuation: Callable[[float], tuple[float, float]],
+    bounds: tuple[float, float],
+    samples: Sequence[float],
+    *,
+    sampled: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
+    within_db: float = 1.0,
+) -> WorstCase:
+    """Smallest ``attenuation(T)`` over the continuous ``bounds``, refined from ``samples``.
+
+    Each sampled local minimum within ``within_db`` of the smallest is refined by bounded
+    scalar minimisation (Brent) between its neighbouring samples, to ``WORST_XTOL`` degC.
+
+    Parameters
+    ----------
+    attenuation : ``T [degC] -> (attenuation [dB], host scale [-])``.
+    bounds : (T_low, T_high). [degC]
+    samples : sample temperatures inside ``bounds``. [degC]
+    sampled : the same for all samples at once (optional, faster).
+    """
+    from scipy.optimize import minimize_scalar
+
+    lo, hi = bounds
+    t = np.array(sorted({lo, hi, *map(float, samples)}))
+    t = t[(t >= lo) & (t <= hi)]
+    if sampled is not None:
+        v, scales = sampled(t)
+    else:
+        res = [attenuation(float(x)) for x in t]
+        v, scales = np.array([r[0] for r in res]), np.array([r[1] for r in res])
+    best = int(np.argmin(v))
+    worst = WorstCase(float(v[best]), float(t[best]), float(scales[best]), len(t))
+    if t.size < 2:
+        return worst
+    n = len(t)
+    padded = np.concatenate([[np.inf], v, [np.inf]])
+    local = [i for i in range(n) if padded[i + 1] <= padded[i] and padded[i + 1] <= padded[i + 2]]
+    evaluations = len(t)
+    for i in local:
+        if v[i] > worst.attenuation_db + within_db:
+            continue
+        a, b = float(t[max(i - 1, 0)]), float(t[min(i + 1, n - 1)])
+        out = minimize_scalar(
+            lambda x: attenuation(float(x))[0],
+            bounds=(a, b),
+            method="bounded",
+            options={"xatol": WORST_XTOL},
+        )
+        evaluations += int(out.nfev)
+        if out.fun < worst.attenuation_db:
+            x = float(out.x)
+            worst = WorstCase(float(out.fun), x, attenuation(x)[1])
+    return WorstCase(worst.attenuation_db, worst.temperature, worst.frequency_scale, evaluations)
+
+
+# --------------------------------------------------------------------------------------------
+# Search
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class WorstCaseDesign:
+    """The rings of a worst-case design, their worst case and what the search spent."""
+
+    parts: tuple[RingPart, ...]
+    worst: WorstCase
+    feasible: bool  # the target inertia fits (else the parts hold the largest that fits)
+    evaluations: int
+    single_ring_worst_db: float  # the best single ring's worst case (N rings: the comparison)
+
+
+def _one_ring(
+    problem: WorstCaseProblem,
+    material: Material,
+    inertia: float,
+    density: float,
+    cons: RingConstraints,
+    starts: Sequence[float],
+) -> tuple[tuple[RingPart, ...], bool]:
+    """Best single ring: grid on log g over the feasible interval, then bounded Brent."""
+    from scipy.optimize import minimize_scalar
+
+    span = fitting_scale_range(inertia, density, cons)
+    g_max = largest_geometry_factor(cons)
+    feasible = span is not None
+    lo, hi = (
+        (np.log(span[0]), np.log(span[1])) if feasible else (np.log(g_max) - 3.0, np.log(g_max))
+    )
+
+    def parts(x: float) -> tuple[RingPart, ...]:
+        g = float(np.exp(x))
+        j = inertia if feasible else float(largest_inertia(g, density, cons))
+        return (RingPart(material, min(j, inertia), g),)
+
+    temps = problem.search_temperatures()
+    grid = np.linspace(lo, hi, GRID_POINTS)
+    extra = [float(np.log(s)) for s in starts if s > 0 and lo <= np.log(s) <= hi]
+    xs = np.array(sorted({*grid.tolist(), *extra}))
+    values = np.array([problem.sampled_worst(parts(x), temps) for x in xs])
+    best_x = float(xs[int(np.argmax(values))])
+    for _ in range(MAX_EXCHANGES + 1):
+        i = int(np.searchsorted(xs, best_x))
+        a, b = float(xs[max(i - 1, 0)]), float(xs[min(i + 1, xs.size - 1)])
+        if b > a:
+            out = minimize_scalar(
+                lambda x, temps=temps: -problem.sampled_worst(parts(x), temps),
+                bounds=(a, b),
+                method="bounded",
+                options={"xatol": 1e-5},
+            )
+            if -out.fun > problem.sampled_worst(parts(best_x), temps):
+                best_x = float(out.x)
+        worst = problem.worst(parts(best_x), temps)
+        sampled = problem.sampled_worst(parts(best_x), temps)
+        if (
+            worst.attenuation_db >= sampled - 0.005
+            or len(temps) > SEARCH_TEMPERATURES + 1 + MAX_EXCHANGES
+        ):
+            break
+        temps = sorted({*temps, worst.temperature})
+        values = np.array([problem.sampled_worst(parts(x), temps) for x in xs])
+        best_x = float(xs[int(np.argmax(values))]) if values.max() > sampled else best_x
+    return parts(best_x), feasible
+
+
+def _many_rings(
+    problem: WorstCaseProblem,
+    material: Material,
+    inertia: float,
+    count: int,
+    density: float,
+    cons: RingConstraints,
+    single: RingPart,
+) -> tuple[RingPart, ...]:
+    """Best N rings: grid over centre and spread of the tunings, then Nelder-Mead."""
+    from scipy.optimize import minimize
+
+    temps = problem.search_temperatures()
+    u_single = np.log(single.geometry_factor / single.inertia)
+
+    def parts(z: np.ndarray) -> tuple[RingPart, ...]:
+        u = z[:count]
+        w = np.exp(np.concatenate([[0.0], z[count:]]))
+        w = w / w.sum()
+        j = inertia * w
+        return tuple(
+            RingPart(material, float(ji), float(ji * np.exp(ui)))
+            for ji, ui in zip(j, u, strict=True)
+        )
+
+    def excess(ps: Sequence[RingPart]) -> float:
+        widths = smallest_width(
+            np.array([p.inertia for p in ps]),
+            np.array([p.geometry_factor for p in ps]),
+            density,
+            cons,
+        )
+        return float(np.sum(widths) / cons.max_width - 1.0)
+
+    def objective(z: np.ndarray, samples: Sequence[float]) -> float:
+        ps = parts(z)
+        over = excess(ps)
+        if not np.isfinite(over):
+            return 1e6
+        if over > 0.0:  # outside the free axle length: not evaluated, pushed back inside
+            return PENALTY_DB * (1.0 + over)
+        return -problem.sampled_worst(ps, samples)
+
+    offsets = np.arange(count) - 0.5 * (count - 1)
+    starts = []
+    for centre in u_single + np.linspace(-1.0, 1.0, 5):
+        for spread in (0.0, 0.6, 1.2, 1.8):
+            starts.append(np.concatenate([centre + spread * offsets, np.zeros(count - 1)]))
+    values = [objective(z, temps) for z in starts]
+    z0 = starts[int(np.argmin(values))]
+    for _ in range(MAX_EXCHANGES + 1):
+        simplex = [z0] + [z0 + 0.15 * np.eye(z0.size)[k] for k in range(z0.size)]
+        out = minimize(
+            objective,
+            z0,
+            args=(temps,),
+            method="Nelder-Mead",
+            options={
+                "initial_simplex": np.array(simplex),
+                "xatol": 1e-4,
+                "fatol": 1e-4,
+                "maxfev": 40 * z0.size,
+            },
+        )
+        if out.fun < objective(z0, temps):
+            z0 = out.x
+        ps = parts(z0)
+        worst = problem.worst(ps, temps)
+        sampled = problem.sampled_worst(ps, temps)
+        if worst.attenuation_db >= sampled - 0.005:
+            break
+        temps = sorted({*temps, worst.temperature})
+    return parts(z0)
+
+
+def worst_case_design(
+    problem: WorstCaseProblem,
+    material: Material,
+    inertia: float,
+    density: float,
+    cons: RingConstraints,
+    *,
+    count: int = 1,
+    starts: Sequence[float] = (),
+) -> WorstCaseDesign:
+    """The rings that maximise the worst-case attenuation (module docstring).
+
+    Parameters
+    ----------
+    problem : the attenuation over temperature and host scatter.
+    material : elastomer of the layers.
+    inertia : J_a, the absorber's target inertia (all rings together). [kg m^2]
+    density : rho of the ring metal. [kg/m^3]
+    cons : the clearances (the rings' widths add up within ``max_width``).
+    count : number of rings N (1-4).
+    starts : geometry factors [m^3] to add to the single ring's grid (e.g. the
+        design-temperature tuning), so that the result is never worse than they are.
+
+    Returns
+    -------
+    WorstCaseDesign: the parts (one ring, or the N rings with J_a split), their continuous
+    worst case, whether J_a fits.
+    """
+    before = problem.evaluations
+    single, feasible = _one_ring(problem, material, inertia, density, cons, starts)
+    single_worst = problem.worst(single)
+    parts, worst = single, single_worst
+    if count > 1:
+        # the N rings hold what the single ring holds; N equal tunings are the single ring, so
+        # the search starts no worse than it
+        parts = _many_rings(problem, material, single[0].inertia, count, density, cons, single[0])
+        worst = problem.worst(parts)
+    return WorstCaseDesign(
+        parts, worst, feasible, problem.evaluations - before, single_worst.attenuation_db
+    )
