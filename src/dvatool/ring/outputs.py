@@ -30,14 +30,26 @@ def _csv_stem(table: Table) -> str:
 def outputs(result: RingResult, options: OutputOptions) -> dict[str, bytes]:
     """``ring.json``, one CSV per table (``rings.csv``, ``ring_absorbers.csv``,
     ``ring_modes.csv``, ``temperature.csv``, ...) and, with plots, the cross-section
-    ``ring_section_<absorber>.<fmt>`` of each ring and ``attenuation_temperature.<fmt>``."""
+    ``ring_section_<absorber>.<fmt>`` of each ring (every ring of a multi-ring absorber),
+    ``ring_ranking_<absorber>.<fmt>`` when a material is selected, and
+    ``attenuation_temperature.<fmt>``."""
     files = report_files(RingReport(result), "ring", _csv_stem)
     if options.plots:
-        from dvatool.ring.plots import plot_attenuation_vs_temperature, plot_ring_section
+        from dvatool.ring.plots import (
+            plot_attenuation_vs_temperature,
+            plot_material_ranking,
+            plot_ring_section,
+            plot_rings_section,
+        )
 
         fmt = options.plot_format
         for d in result.designs:
-            files[f"ring_section_{d.absorber.name}.{fmt}"] = figure_bytes(plot_ring_section(d), fmt)
+            section = plot_rings_section(d) if len(d.parts) > 1 else plot_ring_section(d)
+            files[f"ring_section_{d.absorber.name}.{fmt}"] = figure_bytes(section, fmt)
+            if d.candidates:
+                files[f"ring_ranking_{d.absorber.name}.{fmt}"] = figure_bytes(
+                    plot_material_ranking(d), fmt
+                )
         files[f"attenuation_temperature.{fmt}"] = figure_bytes(
             plot_attenuation_vs_temperature(result), fmt
         )
@@ -46,15 +58,21 @@ def outputs(result: RingResult, options: OutputOptions) -> dict[str, bytes]:
 
 def ring_figures(result: RingResult) -> dict[str, float]:
     """Figures of ``dvatool ring`` (a ``RingResult``): ``worst_case_attenuation_db[mode]`` over
-    each ring's temperature range, design temperature included [dB], and
-    ``ring_outer_radius[absorber]`` [m]."""
+    each ring's temperature range (the continuous worst case of the robust ring, the sweep and
+    the design temperature included) [dB], and ``ring_outer_radius[absorber]`` (the largest of
+    its rings) [m]."""
     out: dict[str, float] = {}
     for d in result.designs:
         mode = d.absorber.mode
-        worst = min([p.attenuation_db for p in d.sweep] + [d.attenuation_db])
+        worst = min(
+            [p.attenuation_db for p in d.sweep] + [d.attenuation_db, d.worst_case.attenuation_db]
+        )
         name = figure_name("worst_case_attenuation_db", mode)
         out[name] = min(out.get(name, math.inf), float(worst))
-        out[figure_name("ring_outer_radius", d.absorber.name)] = float(d.ring.geometry.outer_radius)
+        radius = max(
+            [p.ring.geometry.outer_radius for p in d.parts] or [d.ring.geometry.outer_radius]
+        )
+        out[figure_name("ring_outer_radius", d.absorber.name)] = float(radius)
     return out
 
 

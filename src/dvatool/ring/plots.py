@@ -146,14 +146,15 @@ def plot_attenuation_vs_temperature(result: RingResult) -> Figure:
     for i, d in enumerate(result.designs):
         color = colors[i % len(colors)]
         t = [p.temperature for p in d.sweep]
-        label = f"{d.absorber.name} ({d.spec.material}), mode {d.absorber.mode}"
+        rings = f"{len(d.parts)} rings" if len(d.parts) > 1 else "ring"
+        label = f"{d.absorber.name} ({d.material or d.spec.material}), mode {d.absorber.mode}"
         top.plot(
             t,
             [p.attenuation_db for p in d.sweep],
             "o-",
             ms=3,
             color=color,
-            label=f"with ring {label}",
+            label=f"with {rings} {label}, {d.tuning} tuning",
         )
         top.axhline(
             ideal[d.absorber.mode],
@@ -162,9 +163,22 @@ def plot_attenuation_vs_temperature(result: RingResult) -> Figure:
             lw=0.9,
             label=f"equal-peak ideal, mode {d.absorber.mode}",
         )
+        dt = d.design_temperature_tuning
+        if dt is not None and dt.sweep:
+            top.plot(
+                [x[0] for x in dt.sweep],
+                [x[1] for x in dt.sweep],
+                "^:",
+                ms=3,
+                color=color,
+                alpha=0.75,
+                label=f"design-temperature ring ({dt.material}, material-optimum at "
+                f"{d.spec.temperature:g} °C)",
+            )
         w = d.worst_case
+        top.axhline(w.attenuation_db, color=color, lw=0.6, ls="-.", alpha=0.6)
         top.annotate(
-            f"worst {w.attenuation_db:.1f} dB at {w.temperature:g} °C",
+            f"worst {w.attenuation_db:.2f} dB at {w.temperature:.1f} °C",
             (w.temperature, w.attenuation_db),
             xytext=(6, 6),
             textcoords="offset points",
@@ -217,4 +231,108 @@ def plot_attenuation_vs_temperature(result: RingResult) -> Figure:
     lines = bottom.get_legend_handles_labels()
     lines2 = eta_ax.get_legend_handles_labels()
     bottom.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=8, loc="upper right")
+    return fig
+
+
+def plot_rings_section(design: RingDesign) -> Figure:
+    """Axial section of every ring of a multi-ring absorber side by side on the axle, in mm."""
+    from matplotlib.patches import Rectangle
+
+    plt = _pyplot()
+    spec = design.spec
+    mm = 1e3
+    ri, rmax, lmax = mm * spec.axle_radius, mm * spec.max_outer_radius, mm * spec.max_width
+    fig, ax = plt.subplots(figsize=(10.0, 5.6), layout="constrained")
+    gap = 0.02 * lmax
+    z0, z1 = -0.25 * lmax, 1.25 * lmax + gap * len(design.parts)
+    ax.add_patch(Rectangle((z0, -ri), z1 - z0, 2 * ri, fc=AXLE, ec="0.4", hatch="//", lw=0.8))
+    ax.add_patch(Rectangle((0, ri), lmax, rmax - ri, fill=False, ec="tab:red", ls="--", lw=0.8))
+    ax.annotate(
+        "clearance (max_outer_radius, max_width)",
+        (lmax, rmax),
+        xytext=(-2, 3),
+        textcoords="offset points",
+        ha="right",
+        va="bottom",
+        fontsize=7,
+        color="tab:red",
+    )
+    z = 0.0
+    for k, p in enumerate(design.parts):
+        g = p.ring.geometry
+        ro, big, length = mm * g.ring_bore, mm * g.outer_radius, mm * g.width
+        for sign in (1, -1):
+            lo = ri if sign > 0 else -ro
+            ax.add_patch(Rectangle((z, lo), length, ro - ri, fc=ELASTOMER, ec="k", lw=0.6))
+            lo = ro if sign > 0 else -big
+            ax.add_patch(
+                Rectangle((z, lo), length, big - ro, fc=METAL, ec="k", lw=0.8, hatch="\\\\")
+            )
+        ax.annotate(
+            f"{p.name}\nh = {mm * g.layer_thickness:.3f}\nR = {big:.2f}\nL = {length:.2f}\n"
+            f"f_a = {p.tuned_frequency_hz:.0f} Hz",
+            (z + 0.5 * length, -big),
+            xytext=(0, -6),
+            textcoords="offset points",
+            ha="center",
+            va="top",
+            fontsize=7.5,
+            bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": METAL},
+        )
+        z += length + (gap if k + 1 < len(design.parts) else 0.0)
+    ax.axhline(0, color="k", lw=0.7, ls=(0, (8, 3, 1, 3)))
+    ax.text(z0 + 0.02 * lmax, -0.5 * ri, "axle", fontsize=8, va="center")
+    ax.set_xlim(z0, z1)
+    ax.set_ylim(-2.1 * rmax, 1.15 * rmax)
+    ax.set_aspect("equal")
+    ax.set_xlabel("axial position z [mm] (rings drawn with a small gap)")
+    ax.set_ylabel("radius r [mm]")
+    a = design.absorber
+    title = (
+        f"{a.name}: {len(design.parts)} {design.material} rings on the axle (dimensions in mm); "
+        f"J_a = {a.inertia:.4g} kg m², ring mass {sum(p.ring.mass for p in design.parts):.3g} kg"
+    )
+    if not design.sizing.feasible:
+        title += f"\nclosest feasible rings: {', '.join(design.sizing.limits)} binds"
+    ax.set_title(title, fontsize=9.5, color="k" if design.sizing.feasible else "tab:red")
+    return fig
+
+
+def plot_material_ranking(design: RingDesign) -> Figure:
+    """The candidate materials of a selection: worst-case dB and dB at the design T (bars)."""
+    import numpy as np
+
+    plt = _pyplot()
+    cands = design.candidates
+    fig, ax = plt.subplots(figsize=(8.5, 0.9 + 0.55 * len(cands) + 1.2), layout="constrained")
+    y = np.arange(len(cands))[::-1]
+    worst = [c.worst.attenuation_db for c in cands]
+    at_t = [c.attenuation_db for c in cands]
+    ax.barh(y + 0.2, at_t, height=0.38, color="0.75", label=f"at {design.spec.temperature:g} °C")
+    colors = ["tab:green" if c.eligible else "tab:red" for c in cands]
+    ax.barh(y - 0.2, worst, height=0.38, color=colors, label="worst case over the range")
+    for yy, c, wv in zip(y, cands, worst, strict=True):
+        tags = []
+        if not c.feasible:
+            tags.append("does not fit")
+        if c.outside_data:
+            tags.append("outside its data")
+        text = f"{wv:.2f} dB at {c.worst.temperature:.1f} °C" + (
+            f" ({', '.join(tags)})" if tags else ""
+        )
+        ax.text(max(wv, 0) + 0.3, yy - 0.2, text, va="center", fontsize=7.5)
+    ax.set_yticks(y, [f"{k + 1}. {c.material}" for k, c in enumerate(cands)])
+    ax.axvline(
+        design.ideal_attenuation_db, color="tab:blue", ls="--", lw=0.9, label="equal-peak ideal"
+    )
+    ax.set_xlabel("attenuation of the ring's mode [dB]")
+    ax.set_xlim(0, 1.35 * max([*worst, *at_t, design.ideal_attenuation_db, 1.0]))
+    ax.grid(True, axis="x", alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    lo, hi = design.spec.temperature_range or (design.spec.temperature,) * 2
+    ax.set_title(
+        f"{design.absorber.name}: candidate elastomers ({design.tuning} tuning, "
+        f"{lo:g}..{hi:g} °C); chosen: {design.material}",
+        fontsize=9.5,
+    )
     return fig

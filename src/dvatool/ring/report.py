@@ -9,23 +9,73 @@ from dvatool.design.report import LOSS_FACTOR_COLUMNS, absorber_record
 from dvatool.io.render import Column, Table
 from dvatool.materials.models import MaterialLibrary
 from dvatool.ring.mounted import CONSTRAINT_NAMES
-from dvatool.ring.run import RingDesign, RingResult
+from dvatool.ring.run import RingDesign, RingPartDesign, RingResult, TuningSummary
+
+
+def summary_record(s: TuningSummary, rank: int | None = None) -> dict[str, Any]:
+    """A design in brief (``design_temperature_tuning``, a ``candidates`` entry): per-ring
+    dimensions as lists (SI units, Hz, degC, dB)."""
+    out: dict[str, Any] = {} if rank is None else {"rank": rank}
+    out.update(
+        {
+            "material": s.material,
+            "tuning": s.tuning,
+            "feasible": s.feasible,
+            "eligible": s.eligible,
+            "limits": list(s.limits),
+            "layer_thickness": list(s.layer_thickness),
+            "outer_radius": list(s.outer_radius),
+            "width": list(s.width),
+            "mass": s.mass,
+            "tuned_frequency_hz": list(s.tuned_frequency_hz),
+            "attenuation_db": s.attenuation_db,
+            "worst_case_attenuation_db": s.worst.attenuation_db,
+            "worst_case_temperature": s.worst.temperature,
+            "worst_case_frequency_scale": s.worst.frequency_scale,
+            "outside_data": s.outside_data or None,
+            "message": s.message or None,
+        }
+    )
+    return out
+
+
+def part_record(p: RingPartDesign) -> dict[str, Any]:
+    """One ring of a multi-ring absorber (SI units, Hz), at the design temperature."""
+    g = p.ring.geometry
+    return {
+        "name": p.name,
+        "layer_thickness": g.layer_thickness,
+        "ring_bore": g.ring_bore,
+        "outer_radius": g.outer_radius,
+        "width": g.width,
+        "mass": p.ring.mass,
+        "inertia": p.ring.inertia,
+        "stiffness": p.absorber.stiffness,
+        "damping": p.absorber.damping,
+        "loss_factor": p.loss_factor,
+        "geometry_factor": g.geometry_factor,
+        "tuned_frequency_hz": p.tuned_frequency_hz,
+        "feasible": p.sizing.feasible,
+        "limits": list(p.sizing.limits),
+        "message": p.sizing.message or None,
+    }
 
 
 def ring_record(d: RingDesign) -> dict[str, Any]:
     """The ``"ring"`` record of an absorber (SI units, Hz, degC)."""
     g = d.ring.geometry
     worst = d.worst_case
+    n = len(d.parts)
     return {
-        "material": d.spec.material,
+        "material": d.material or d.spec.material,
         "ring_material": d.spec.ring_material,
         "axle_radius": g.axle_radius,
         "layer_thickness": g.layer_thickness,
         "ring_bore": g.ring_bore,
         "outer_radius": g.outer_radius,
         "width": g.width,
-        "mass": d.ring.mass,
-        "inertia": d.ring.inertia,
+        "mass": sum(p.ring.mass for p in d.parts) if d.parts else d.ring.mass,
+        "inertia": d.absorber.inertia,
         "stiffness": d.absorber.stiffness,
         "damping": d.absorber.damping,
         "loss_factor": d.loss_factor,
@@ -33,11 +83,15 @@ def ring_record(d: RingDesign) -> dict[str, Any]:
         "geometry_factor": g.geometry_factor,
         "tuned_frequency_hz": d.tuned_frequency_hz,
         "temperature": d.spec.temperature,
-        "tuning": d.spec.tuning,
+        "tuning": d.tuning,
+        "count": max(n, 1),
+        "frequency_scatter": d.spec.frequency_scatter,
         "attenuation_db": d.attenuation_db,
         "equal_peak_attenuation_db": None,  # filled by RingReport (per mode)
         "worst_case_attenuation_db": worst.attenuation_db,
         "worst_case_temperature": worst.temperature,
+        "worst_case_frequency_scale": getattr(worst, "frequency_scale", 1.0),
+        "single_ring_worst_case_attenuation_db": d.single_ring_worst_db,
         "loss_factor_needed": d.loss_factor_needed,
         "attenuation_unconstrained_db": d.attenuation_unconstrained_db,
         "attenuation_lost_db": d.attenuation_lost_db,
@@ -51,6 +105,13 @@ def ring_record(d: RingDesign) -> dict[str, Any]:
             "damping": d.ideal.damping,
             "tuned_frequency_hz": d.ideal.tuned_frequency_hz,
         },
+        "design_temperature_tuning": (
+            None
+            if d.design_temperature_tuning is None
+            else summary_record(d.design_temperature_tuning)
+        ),
+        "candidates": [summary_record(c, k + 1) for k, c in enumerate(d.candidates)],
+        "parts": [part_record(p) for p in d.parts] if n > 1 else [],
     }
 
 
@@ -93,6 +154,47 @@ RING_MATERIAL_COLUMNS = [
     Column("name", "absorber", "s"),
     Column("material", "layer", "s"),
     *[c for c in LOSS_FACTOR_COLUMNS if c.key != "damping_model"],
+]
+
+TUNING_COLUMNS = [
+    Column("name", "absorber", "s"),
+    Column("tuning", "tuning", "s"),
+    Column("material", "layer", "s"),
+    Column("h_mm", "h [mm]", "s"),
+    Column("R_mm", "R [mm]", "s"),
+    Column("L_mm", "L [mm]", "s"),
+    Column("attenuation_db", "dB at design T", ".2f"),
+    Column("worst_case_attenuation_db", "worst dB", ".2f"),
+    Column("worst_case_temperature", "worst at [°C]", ".2f"),
+]
+
+CANDIDATE_COLUMNS = [
+    Column("name", "absorber", "s"),
+    Column("rank", "rank", "d"),
+    Column("material", "layer", "s"),
+    Column("feasible", "fits", "s"),
+    Column("limits", "binding", "s"),
+    Column("h_mm", "h [mm]", "s"),
+    Column("R_mm", "R [mm]", "s"),
+    Column("L_mm", "L [mm]", "s"),
+    Column("mass", "mass [kg]", ".4g"),
+    Column("attenuation_db", "dB at design T", ".2f"),
+    Column("worst_case_attenuation_db", "worst dB", ".2f"),
+    Column("worst_case_temperature", "worst at [°C]", ".2f"),
+    Column("data", "data", "s"),
+]
+
+PART_COLUMNS = [
+    Column("name", "ring", "s"),
+    Column("h_mm", "h [mm]", ".3f"),
+    Column("R_mm", "R [mm]", ".2f"),
+    Column("L_mm", "L [mm]", ".2f"),
+    Column("mass", "mass [kg]", ".4g"),
+    Column("inertia", "J [kg m²]", ".5g"),
+    Column("stiffness", "k [N m/rad]", ".5g"),
+    Column("loss_factor", "η [-]", ".3f"),
+    Column("tuned_frequency_hz", "f_a [Hz]", ".5g"),
+    Column("feasible", "fits", "s"),
 ]
 
 SWEEP_COLUMNS = [
@@ -148,7 +250,7 @@ class RingReport:
     def sweep_records(self) -> list[dict[str, Any]]:
         return [
             {
-                "absorber": d.absorber.name,
+                "absorber": name,
                 "mode": d.absorber.mode,
                 "temperature": p.temperature,
                 "tuned_frequency_hz": p.tuned_frequency_hz,
@@ -158,7 +260,9 @@ class RingReport:
                 "attenuation_db": p.attenuation_db,
             }
             for d in self.result.designs
-            for p in d.sweep
+            for part in (d.parts or [None])
+            for p in (d.sweep if part is None else part.sweep)
+            for name in [d.absorber.name if part is None else part.name]
         ]
 
     def payload(self) -> dict[str, Any]:
@@ -188,6 +292,7 @@ class RingReport:
                     "L_mm": 1e3 * ring["width"],
                     "r_o_mm": 1e3 * ring["ring_bore"],
                     "feasible": "yes" if ring["feasible"] else "no (closest)",
+                    "material": ring["material"],
                 }
             )
         return rows
@@ -202,14 +307,47 @@ class RingReport:
         for d in self.result.designs:
             g = d.ring.geometry
             lim = ", ".join(CONSTRAINT_NAMES[x] for x in d.sizing.limits) or "none"
+            rings = d.parts if len(d.parts) > 1 else []
             head = (
-                f"{d.absorber.name}: {d.spec.material} layer h = {1e3 * g.layer_thickness:.3f} mm "
+                f"{d.absorber.name}: {d.material} layer h = {1e3 * g.layer_thickness:.3f} mm "
                 f"on r_i = {1e3 * g.axle_radius:g} mm, {d.spec.ring_material} rings "
                 f"r_o = {1e3 * g.ring_bore:.3f} mm to R = {1e3 * g.outer_radius:.2f} mm, "
-                f"L = {1e3 * g.width:.2f} mm; tuning: {d.spec.tuning}, at "
+                f"L = {1e3 * g.width:.2f} mm; tuning: {d.tuning}, at "
                 f"{d.spec.temperature:g} °C; limited by: {lim}"
             )
+            if rings:
+                head = (
+                    f"{d.absorber.name}: {len(rings)} {d.material} rings side by side "
+                    f"(see 'Rings of {d.absorber.name}'); tuning: {d.tuning}; limited by: {lim}"
+                )
             out.append(head)
+            w = d.worst_case
+            scatter = (
+                f" and host frequencies x (1 ± {d.spec.frequency_scatter:g})"
+                if d.spec.frequency_scatter
+                else ""
+            )
+            if d.spec.temperature_range is not None or scatter:
+                lo, hi = d.spec.temperature_range or (d.spec.temperature, d.spec.temperature)
+                out.append(
+                    f"{d.absorber.name}: worst case over {lo:g}..{hi:g} °C{scatter} "
+                    f"(continuous): {w.attenuation_db:.2f} dB at {w.temperature:.2f} °C"
+                )
+            dt = d.design_temperature_tuning
+            if dt is not None:
+                out.append(
+                    f"{d.absorber.name}: against the design-temperature ring (material-optimum): "
+                    f"worst case {w.attenuation_db - dt.worst.attenuation_db:+.2f} dB, "
+                    f"at {d.spec.temperature:g} °C {d.attenuation_db - dt.attenuation_db:+.2f} dB"
+                )
+            if d.single_ring_worst_db is not None:
+                gain = w.attenuation_db - d.single_ring_worst_db
+                verdict = "beat" if gain >= 0.05 else "do not beat"
+                out.append(
+                    f"{d.absorber.name}: {len(d.parts)} rings {verdict} one ring: worst case "
+                    f"{w.attenuation_db:.2f} dB against {d.single_ring_worst_db:.2f} dB "
+                    f"({gain:+.2f} dB)"
+                )
             if d.sizing.message:
                 out.append(f"{d.absorber.name}: {d.sizing.message}")
             out.append(
@@ -223,8 +361,124 @@ class RingReport:
         )
         return out
 
+    def tuning_rows(self) -> list[dict[str, Any]]:
+        """The worst-case ring beside the design-temperature ring (worst-case tuning only)."""
+        rows = []
+        for d in self.result.designs:
+            dt = d.design_temperature_tuning
+            if dt is None:
+                continue
+            w = d.worst_case
+            rows.append(
+                {
+                    "name": d.absorber.name,
+                    "tuning": d.tuning,
+                    "material": d.material,
+                    "h_mm": " / ".join(
+                        f"{1e3 * p.ring.geometry.layer_thickness:.3f}" for p in d.parts
+                    ),
+                    "R_mm": " / ".join(
+                        f"{1e3 * p.ring.geometry.outer_radius:.2f}" for p in d.parts
+                    ),
+                    "L_mm": " / ".join(f"{1e3 * p.ring.geometry.width:.2f}" for p in d.parts),
+                    "attenuation_db": d.attenuation_db,
+                    "worst_case_attenuation_db": w.attenuation_db,
+                    "worst_case_temperature": w.temperature,
+                }
+            )
+            rows.append(
+                {
+                    "name": d.absorber.name,
+                    "tuning": "material-optimum (design T)",
+                    "material": dt.material,
+                    "h_mm": f"{1e3 * dt.layer_thickness[0]:.3f}",
+                    "R_mm": f"{1e3 * dt.outer_radius[0]:.2f}",
+                    "L_mm": f"{1e3 * dt.width[0]:.2f}",
+                    "attenuation_db": dt.attenuation_db,
+                    "worst_case_attenuation_db": dt.worst.attenuation_db,
+                    "worst_case_temperature": dt.worst.temperature,
+                }
+            )
+        return rows
+
+    def candidate_rows(self) -> list[dict[str, Any]]:
+        rows = []
+        for d in self.result.designs:
+            for k, c in enumerate(d.candidates):
+                rows.append(
+                    {
+                        "name": d.absorber.name,
+                        "rank": k + 1,
+                        "material": c.material,
+                        "feasible": "yes" if c.feasible else "no",
+                        "limits": ", ".join(c.limits) or "-",
+                        "h_mm": " / ".join(f"{1e3 * h:.3f}" for h in c.layer_thickness),
+                        "R_mm": " / ".join(f"{1e3 * x:.2f}" for x in c.outer_radius),
+                        "L_mm": " / ".join(f"{1e3 * x:.2f}" for x in c.width),
+                        "mass": c.mass,
+                        "attenuation_db": c.attenuation_db,
+                        "worst_case_attenuation_db": c.worst.attenuation_db,
+                        "worst_case_temperature": c.worst.temperature,
+                        "data": "outside" if c.outside_data else "inside",
+                    }
+                )
+        return rows
+
+    def part_rows(self) -> list[dict[str, Any]]:
+        rows = []
+        for d in self.result.designs:
+            if len(d.parts) < 2:
+                continue
+            for p in d.parts:
+                rec = part_record(p)
+                rows.append(
+                    {
+                        **rec,
+                        "h_mm": 1e3 * rec["layer_thickness"],
+                        "R_mm": 1e3 * rec["outer_radius"],
+                        "L_mm": 1e3 * rec["width"],
+                        "feasible": "yes" if rec["feasible"] else "no",
+                    }
+                )
+        return rows
+
     def tables(self) -> list[Table]:
         r = self.result
+        extra = []
+        if self.tuning_rows():
+            extra.append(
+                Table(
+                    "Worst-case tuning against the design-temperature tuning",
+                    TUNING_COLUMNS,
+                    self.tuning_rows(),
+                    name="ring_tuning",
+                    notes=[
+                        "worst case: the smallest attenuation of the ring's mode over the "
+                        "continuous temperature range (and the host scatter, when given); "
+                        "h / R / L of each ring in mm"
+                    ],
+                )
+            )
+        if self.candidate_rows():
+            extra.append(
+                Table(
+                    "Material ranking (worst-case dB, then dB at the design temperature, "
+                    "then mass)",
+                    CANDIDATE_COLUMNS,
+                    self.candidate_rows(),
+                    name="ring_candidates",
+                    notes=[
+                        "data outside: the material is used beyond the temperature or frequency "
+                        "range its data are stated for; such a candidate, and one that does not "
+                        "fit, ranks after every one that fits inside its data"
+                    ],
+                )
+            )
+        if self.part_rows():
+            names = ", ".join(d.absorber.name for d in r.designs if len(d.parts) > 1)
+            extra.append(
+                Table(f"Rings of {names}", PART_COLUMNS, self.part_rows(), name="ring_parts")
+            )
         return [
             Table("Ring dimensions", RING_COLUMNS, self.ring_rows(), name="rings"),
             Table(
@@ -251,6 +505,7 @@ class RingReport:
                 self.mode_records(),
                 name="modes",
             ),
+            *extra,
             Table(
                 "Realised rings over temperature",
                 SWEEP_COLUMNS,
