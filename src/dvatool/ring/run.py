@@ -482,8 +482,10 @@ def _design_candidate(
             spec,
             sweep=full,
         )
-        if design_t.worst.attenuation_db > summary.worst.attenuation_db and spec.count == 1:
+        better = design_t.worst.attenuation_db > summary.worst.attenuation_db
+        if better and spec.count == 1 and (design_t.feasible or not summary.feasible):
             # the worst-case search is never to give less than the design-temperature ring
+            # (a ring short of the designed inertia never replaces one that holds it)
             parts = [dt_part]
             absorber, sizing = _whole(ideal, parts)
             summary = replace(design_t, tuning="worst-case")
