@@ -233,7 +233,7 @@ def _shortfall(sizing: Sizing, ring: Ring, inertia: float, g_target: float) -> S
             f"the stiffness does not fit: g = {g.geometry_factor:.4g} m^3 against "
             f"{g_target:.4g} ({100 * (g.geometry_factor / g_target - 1):+.1f} %)"
         )
-    message = what if not sizing.message or sizing.feasible else sizing.message
+    message = what if short_j or not sizing.message or sizing.feasible else sizing.message
     return replace(sizing, feasible=False, limits=limits, message=message)
 
 

@@ -38,17 +38,19 @@ class RingSpec(Section):
     temperature: Number = 20.0  # degC, design temperature
     temperature_range: tuple[Number, Number] | None = None  # degC, service range
     temperature_points: PositiveInt = 15  # points of the temperature sweep
-    tuning: RingTuning | None = None  # default: worst-case with a temperature_range
+    tuning: RingTuning | None = (
+        None  # default: worst-case with a temperature_range, robust or count > 1
+    )
     count: PositiveInt = 1  # rings side by side sharing the absorber's inertia (1-4)
     robust: RingRobustSpec | None = None  # host frequency scatter (worst-case tuning)
 
     @property
     def resolved_tuning(self) -> str:
-        """The tuning used: as given, else worst-case with a temperature range or a scatter,
-        else material-optimum."""
+        """The tuning used: as given, else worst-case with a temperature range, a scatter or
+        several rings, else material-optimum."""
         if self.tuning is not None:
             return self.tuning
-        if self.temperature_range is not None or self.robust is not None:
+        if self.temperature_range is not None or self.robust is not None or self.count > 1:
             return "worst-case"
         return "material-optimum"
 

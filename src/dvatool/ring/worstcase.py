@@ -13,7 +13,8 @@ inertia J and geometry factor g is realisable inside the clearances when some la
 gives a width ``L = g c(h) / (4 pi) <= max_width`` and an outer radius ``R <= max_outer_radius``
 with ``J = 1/2 rho pi L (R^4 - r_o^4)`` (physics.md §3); the dynamics depend on (J, g) only.
 So one ring has one free variable, log g, on the interval where J_a fits
-(:func:`largest_inertia` is non-decreasing in g, so that set is ``[g_lo, g_max]``); N rings side
+(:func:`largest_inertia` is non-decreasing in g up to g_max, so that set is
+``[g_lo, g_max]``); N rings side
 by side have 2N - 1: each ring's ``log(g_i / J_i)`` (its tuning) and the split of J_a, with
 the widths adding up within ``max_width`` (:func:`smallest_width`).
 
@@ -77,7 +78,7 @@ def largest_inertia(
 
     Over the allowed layer thicknesses h, ``L = g c(h) / (4 pi) <= max_width`` and
     ``R = max_outer_radius``: ``J = 1/2 rho pi L (R_max^4 - r_o^4)`` (physics.md §3); 0 where no
-    thickness fits. Non-decreasing in g.
+    thickness fits (g above :func:`largest_geometry_factor`). Non-decreasing in g up to there.
 
     Parameters
     ----------
@@ -85,12 +86,24 @@ def largest_inertia(
     density : rho of the ring metal. [kg/m^3]
     cons : the clearances.
     """
-    g = np.asarray(geometry_factor_m3, dtype=float)[..., None]
-    h = _thicknesses(cons)
-    width = g * layer_compliance_factor(cons.axle_radius, h) / (4.0 * np.pi)
-    bore = cons.axle_radius + h
+    g0 = np.asarray(geometry_factor_m3, dtype=float)
+    g = g0.reshape(-1, 1)
+    ri = cons.axle_radius
+    # the grid of thicknesses and, exactly, the layer at which the width reaches max_width,
+    # c(h*) = 4 pi L_max / g (where the largest inertia usually is)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / ri**2 - 4.0 * np.pi * cons.max_width / g
+        h_star = 1.0 / np.sqrt(np.where(inv > 0, inv, np.nan)) - ri
+    lo, hi = cons.min_layer_thickness, cons.max_layer_thickness
+    h_star = np.where((h_star >= lo) & (h_star <= hi), h_star, lo)
+    h = np.concatenate(
+        [np.broadcast_to(_thicknesses(cons), (g.shape[0], _thicknesses(cons).size)), h_star], axis=1
+    )
+    width = g * layer_compliance_factor(ri, h) / (4.0 * np.pi)
+    bore = ri + h
     j = half_rings_inertia(density, width, bore, np.maximum(cons.max_outer_radius, bore))
-    return np.max(np.where(width <= cons.max_width, j, 0.0), axis=-1)
+    best = np.max(np.where(width <= cons.max_width * (1 + 1e-12), j, 0.0), axis=1)
+    return best.reshape(g0.shape)
 
 
 def smallest_width(

@@ -1,0 +1,115 @@
+"""Worst-case ring tuning over temperature (docs/ring.md): identities and limits.
+
+The reported worst case must be the minimum over the continuous range (checked on a dense
+grid), never below the design-temperature ring's, equal to the material optimum for a material
+without temperature dependence, and N rings of one material must do at least as well as one.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dvatool.config import load_config, parse_config
+from dvatool.io.toml import read_toml
+from dvatool.materials.models import material_library
+from dvatool.ring.mounted import RingConstraints, half_rings_inertia, layer_compliance_factor
+from dvatool.ring.run import run_rings
+from dvatool.ring.worstcase import (
+    fitting_scale_range,
+    largest_inertia,
+    smallest_width,
+)
+
+ROOT = Path(__file__).resolve().parents[2]
+RING = ROOT / "configs" / "ltn_inrets_bench_ring.toml"
+CONS = RingConstraints(0.02, 0.06, 0.04, 0.0005, 0.006)
+
+
+@pytest.fixture(scope="module")
+def bench():
+    config = load_config(RING)
+    return run_rings(config, material_library(config), str(RING))
+
+
+def _dense_minimum(result, design, points=201):
+    lo, hi = design.spec.temperature_range
+    temps = np.linspace(lo, hi, points)
+    from dvatool.ring.mounted import band_peaks
+
+    mode = design.absorber.mode
+    p0 = band_peaks(result.model, result.station, mode, (), [design.spec.temperature])[1][0]
+    p1 = band_peaks(result.model, result.station, mode, result.mounted, temps)[1]
+    att = 20 * np.log10(p0 / p1)
+    return float(att.min()), float(temps[np.argmin(att)])
+
+
+def test_reported_worst_case_is_the_dense_grid_minimum(bench):
+    d = bench.designs[0]
+    assert d.tuning == "worst-case"  # the default with a temperature_range
+    dense, _ = _dense_minimum(bench, d)
+    assert d.worst_case.attenuation_db == pytest.approx(dense, abs=0.05)
+    assert d.worst_case.attenuation_db <= dense + 1e-9  # continuous: never above a sample
+
+
+def test_worst_case_beats_the_design_temperature_ring(bench):
+    d = bench.designs[0]
+    dt = d.design_temperature_tuning
+    assert dt is not None and dt.tuning == "material-optimum"
+    assert d.worst_case.attenuation_db >= dt.worst.attenuation_db
+    # and costs at the design temperature, where the material optimum is best
+    assert dt.attenuation_db >= d.attenuation_db
+
+
+def _constant_material_bench(tuning, count=1, temperature_range=(-20.0, 50.0)):
+    data = read_toml(RING)
+    data["materials"] = {
+        "flat": {"kind": "elastomer", "density": 1100.0, "shear_modulus": 2.0e6,
+                 "loss_factor": 0.3}
+    }  # fmt: skip
+    ring = data["absorbers"][0]["ring"]
+    ring.update(material="flat", tuning=tuning, count=count)
+    if temperature_range is None:
+        ring.pop("temperature_range")
+    else:
+        ring["temperature_range"] = list(temperature_range)
+    config = parse_config(data, "flat")
+    return run_rings(config, material_library(config), "flat")
+
+
+def test_constant_material_worst_case_equals_material_optimum():
+    wc = _constant_material_bench("worst-case").designs[0]
+    mo = _constant_material_bench("material-optimum").designs[0]
+    assert wc.worst_case.attenuation_db == pytest.approx(mo.attenuation_db, abs=1e-6)
+    assert wc.attenuation_db == pytest.approx(mo.attenuation_db, abs=1e-6)
+
+
+def test_two_rings_do_at_least_as_well_as_one():
+    one = _constant_material_bench("worst-case", 1, None).designs[0]
+    two = _constant_material_bench("worst-case", 2, None).designs[0]
+    assert len(two.parts) == 2
+    assert two.worst_case.attenuation_db >= one.worst_case.attenuation_db - 1e-6
+    assert two.single_ring_worst_db == pytest.approx(one.worst_case.attenuation_db, abs=1e-6)
+    assert sum(p.ring.geometry.width for p in two.parts) <= 0.04 * (1 + 1e-9)
+    assert sum(p.ring.inertia for p in two.parts) == pytest.approx(one.ring.inertia, rel=1e-6)
+
+
+def test_largest_inertia_is_the_widest_thinnest_ring_and_grows_with_g():
+    g_max = 4 * np.pi * 0.04 / layer_compliance_factor(0.02, 0.0005)
+    g = np.geomspace(1e-3 * g_max, g_max, 50)
+    j = largest_inertia(g, 7850.0, CONS)
+    assert np.all(np.diff(j) >= -1e-15)
+    assert largest_inertia(g_max * 1.01, 7850.0, CONS) == 0.0  # beyond it nothing fits
+    j_max = half_rings_inertia(7850.0, 0.04, 0.0205, 0.06)
+    assert largest_inertia(g_max, 7850.0, CONS) == pytest.approx(j_max, rel=1e-9)
+
+
+def test_fitting_range_and_smallest_width_agree():
+    lo, hi = fitting_scale_range(2.0e-3, 7850.0, CONS)
+    assert largest_inertia(lo, 7850.0, CONS) >= 2.0e-3
+    assert largest_inertia(lo * (1 - 1e-3), 7850.0, CONS) < 2.0e-3
+    assert smallest_width(2.0e-3, lo, 7850.0, CONS) <= 0.04 * (1 + 1e-6)
+    assert smallest_width(2.0e-3, hi, 7850.0, CONS) == pytest.approx(0.04, rel=1e-9)
+    assert fitting_scale_range(1.0, 7850.0, CONS) is None  # a 1 kg m^2 ring does not fit
