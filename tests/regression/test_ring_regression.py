@@ -1,7 +1,9 @@
 """Pinned results of ``configs/ltn_inrets_bench_ring.toml`` (A1 as a butyl-60 ring).
 
 Golden numbers of this version (not published values): a change means the physics, the
-optimiser or the shipped butyl-60 data changed; check why before updating them.
+optimiser or the shipped butyl-60 data changed; check why before updating them. The
+design-temperature (material-optimum) ring is pinned with ``tuning = "material-optimum"``; the
+default worst-case ring over -20..50 degC beside it.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from dvatool.config import load_config
+from dvatool.config import load_config, parse_config
 from dvatool.materials.models import material_library
 from dvatool.ring.run import run_rings
 
@@ -19,8 +21,28 @@ CONFIG = Path(__file__).resolve().parents[2] / "configs" / "ltn_inrets_bench_rin
 
 @pytest.fixture(scope="module")
 def result():
+    raw = load_config(CONFIG).model_dump(exclude_none=True)
+    raw["absorbers"][0]["ring"]["tuning"] = "material-optimum"
+    config = parse_config(raw)
+    return run_rings(config, material_library(config), str(CONFIG))
+
+
+@pytest.fixture(scope="module")
+def robust():
     config = load_config(CONFIG)
     return run_rings(config, material_library(config), str(CONFIG))
+
+
+def test_bench_worst_case_ring_pinned(robust):
+    d = robust.designs[0]
+    assert d.tuning == "worst-case" and d.sizing.feasible
+    assert d.ring.geometry.layer_thickness == pytest.approx(3.366e-3, rel=2e-3)
+    assert d.ring.geometry.width == pytest.approx(0.04, rel=1e-9)
+    assert d.worst_case.attenuation_db == pytest.approx(5.72, abs=0.02)
+    assert d.attenuation_db == pytest.approx(12.56, abs=0.02)
+    dt = d.design_temperature_tuning
+    assert dt.worst.attenuation_db == pytest.approx(4.78, abs=0.02)
+    assert dt.attenuation_db == pytest.approx(17.69, abs=0.02)
 
 
 def test_bench_ring_pinned(result):

@@ -466,7 +466,7 @@ class RingReport:
                     "then mass)",
                     CANDIDATE_COLUMNS,
                     self.candidate_rows(),
-                    name="ring_candidates",
+                    name="ring_ranking",
                     notes=[
                         "data outside: the material is used beyond the temperature or frequency "
                         "range its data are stated for; such a candidate, and one that does not "

@@ -115,6 +115,8 @@ SCALING_TABLE: tuple[Rule, ...] = (
     Rule("toml", "absorbers[].ring.temperature", TEMPERATURE),
     Rule("toml", "absorbers[].ring.temperature_range[]", TEMPERATURE),
     Rule("toml", "absorbers[].ring.temperature_points", COUNT),
+    Rule("toml", "absorbers[].ring.count", COUNT),
+    Rule("toml", "absorbers[].ring.robust.frequency_scatter", RATIO),
     # --- input file: [materials.NAME] (material data: never scaled) ---------------------------
     Rule("toml", "materials.*.density", MATERIAL),
     Rule("toml", "materials.*.shear_modulus", MATERIAL),
