@@ -36,6 +36,7 @@ from dvatool.ring.mounted import (
     RingConstraints,
     Sizing,
     band_peak,
+    band_peaks,
     material_spring,
     size_ring,
     tuned_frequency_hz,
@@ -385,18 +386,15 @@ def _summary(
     """A design in brief: its dimensions, dB at the design T, continuous worst case."""
     mounted = [p.ring.mounted(p.absorber) for p in parts]
     worst = continuous_worst(
-        lambda t: problem.attenuation_with(mounted, t),
+        lambda t: problem.attenuations_with(mounted, t),
         problem.bounds,
         problem.search_temperatures(),
-        sampled=lambda t: problem.attenuations_with(mounted, t),
     )
     nominal = problem.nominal_attenuation(mounted, spec.temperature)
     curve: tuple[tuple[float, float], ...] = ()
     if sweep:
-        curve = tuple(
-            (t, problem.nominal_attenuation(mounted, t))
-            for t in _sweep_temperatures(spec, [worst.temperature])
-        )
+        temps = _sweep_temperatures(spec, [worst.temperature])
+        curve = tuple(zip(temps, problem.nominal_attenuations(mounted, temps), strict=True))
     outside = _outside_data(spec, parts)
     return TuningSummary(
         material=material,
@@ -579,8 +577,9 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
     targeted = [m.mode for m in ideal.modes]
     no_abs = {m: band_peak(model, station, m, (), temperature)[1] for m in targeted}
 
-    def attenuation(mode: int, t: float) -> float:
-        return float(20.0 * np.log10(no_abs[mode] / band_peak(model, station, mode, mounted, t)[1]))
+    def attenuations(mode: int, temps: list[float]) -> list[float]:
+        peaks = band_peaks(model, station, mode, mounted, temps)[1]
+        return [float(x) for x in 20.0 * np.log10(no_abs[mode] / peaks)]
 
     modes = []
     for m in ideal.modes:
@@ -616,9 +615,8 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
             )
         worst = b.summary.worst
         sweep_t = _sweep_temperatures(spec, [worst.temperature] if spec.temperature_range else [])
-        att_t = {
-            t: by_mode[a.mode] if t == temperature else attenuation(a.mode, t) for t in sweep_t
-        }
+        swept = dict(zip(sweep_t, attenuations(a.mode, sweep_t), strict=True))
+        att_t = {t: by_mode[a.mode] if t == temperature else swept[t] for t in sweep_t}
         parts = []
         outside: list[str] = []
         for p in b.parts:

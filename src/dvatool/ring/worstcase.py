@@ -19,8 +19,8 @@ by side have 2N - 1: each ring's ``log(g_i / J_i)`` (its tuning) and the split o
 the widths adding up within ``max_width`` (:func:`smallest_width`).
 
 Search. The minimum over T is taken on a set of sample temperatures during the search and
-refined over the continuous range afterwards (bounded scalar minimisation of attenuation(T)
-around every sampled local minimum, :func:`continuous_worst`); a worst temperature found between
+refined over the continuous range afterwards (zooming grids around every sampled local minimum,
+to 0.01 degC, :func:`continuous_worst`); a worst temperature found between
 the samples is added to them and the search repeated (an exchange method for the semi-infinite
 minimax problem). One ring: a coarse grid over the feasible log g, then a bounded scalar
 maximisation of the sampled worst case between the grid neighbours of the best point. N rings: a
@@ -34,7 +34,7 @@ definition of ``dvatool ring``.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -57,6 +57,7 @@ GRID_POINTS = 13  # coarse grid of one ring's log g
 MAX_EXCHANGES = 3  # worst temperatures found between the samples and added to them
 THICKNESS_POINTS = 400  # layer thicknesses scanned by the feasibility functions
 WORST_XTOL = 0.01  # degC, continuous worst-case refinement
+ZOOM_POINTS = 9  # temperatures of each zooming grid of the refinement
 PENALTY_DB = 200.0  # dB per max_width of excess width (N rings)
 
 
@@ -219,13 +220,19 @@ class WorstCaseProblem:
             self.model, self.station, self.absorber.mode, (), self.design_temperature
         )[1]
 
-    def nominal_attenuation(self, mounted: Sequence[Mounted], temperature: float) -> float:
-        """Attenuation [dB] on the nominal host at ``temperature`` [degC] with ``mounted``
-        (the others added)."""
+    def nominal_attenuations(
+        self, mounted: Sequence[Mounted], temperatures: Sequence[float]
+    ) -> list[float]:
+        """Attenuation [dB] on the nominal host at each of ``temperatures`` [degC] with
+        ``mounted`` (the others added)."""
         installed = [*self.others, *mounted]
-        p1 = band_peak(self.model, self.station, self.absorber.mode, installed, temperature)[1]
-        self.evaluations += 1
-        return float(20.0 * np.log10(self._nominal / p1))
+        p1 = band_peaks(self.model, self.station, self.absorber.mode, installed, temperatures)[1]
+        self.evaluations += len(temperatures)
+        return [float(x) for x in 20.0 * np.log10(self._nominal / p1)]
+
+    def nominal_attenuation(self, mounted: Sequence[Mounted], temperature: float) -> float:
+        """:meth:`nominal_attenuations` at one temperature [degC]."""
+        return self.nominal_attenuations(mounted, [temperature])[0]
 
     @property
     def bounds(self) -> tuple[float, float]:
@@ -290,66 +297,57 @@ class WorstCaseProblem:
         """The worst case over the continuous range (:func:`continuous_worst`)."""
         mounted = self.mounted(parts)
         return continuous_worst(
-            lambda t: self.attenuation_with(mounted, t),
+            lambda t: self.attenuations_with(mounted, t),
             self.bounds,
             self.search_temperatures() if temperatures is None else temperatures,
-            sampled=lambda t: self.attenuations_with(mounted, t),
         )
 
 
 def continuous_worst(
-    attenuation: Callable[[float], tuple[float, float]],
+    sampled: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
     bounds: tuple[float, float],
     samples: Sequence[float],
     *,
-    sampled: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]] | None = None,
     within_db: float = 1.0,
 ) -> WorstCase:
-    """Smallest ``attenuation(T)`` over the continuous ``bounds``, refined from ``samples``.
+    """Smallest attenuation over the continuous ``bounds``, refined from ``samples``.
 
-    Each sampled local minimum within ``within_db`` of the smallest is refined by bounded
-    scalar minimisation (Brent) between its neighbouring samples, to ``WORST_XTOL`` degC.
+    Each sampled local minimum within ``within_db`` of the smallest is refined by zooming
+    grids: ``ZOOM_POINTS`` temperatures between its neighbouring samples (one vectorised
+    call), the bracket narrowed to the neighbours of the smallest, until it is narrower than
+    ``WORST_XTOL``; a minimum at an end of the range is refined the same way.
 
     Parameters
     ----------
-    attenuation : ``T [degC] -> (attenuation [dB], host scale [-])``.
+    sampled : ``T (n,) [degC] -> (attenuation (n,) [dB], host scale (n,) [-])``.
     bounds : (T_low, T_high). [degC]
     samples : sample temperatures inside ``bounds``. [degC]
-    sampled : the same for all samples at once (optional, faster).
     """
-    from scipy.optimize import minimize_scalar
-
     lo, hi = bounds
     t = np.array(sorted({lo, hi, *map(float, samples)}))
     t = t[(t >= lo) & (t <= hi)]
-    if sampled is not None:
-        v, scales = sampled(t)
-    else:
-        res = [attenuation(float(x)) for x in t]
-        v, scales = np.array([r[0] for r in res]), np.array([r[1] for r in res])
+    v, scales = sampled(t)
     best = int(np.argmin(v))
-    worst = WorstCase(float(v[best]), float(t[best]), float(scales[best]), len(t))
+    worst = WorstCase(float(v[best]), float(t[best]), float(scales[best]))
+    evaluations = t.size
     if t.size < 2:
-        return worst
-    n = len(t)
+        return replace(worst, evaluations=evaluations)
+    n = t.size
     padded = np.concatenate([[np.inf], v, [np.inf]])
     local = [i for i in range(n) if padded[i + 1] <= padded[i] and padded[i + 1] <= padded[i + 2]]
-    evaluations = len(t)
     for i in local:
         if v[i] > worst.attenuation_db + within_db:
             continue
         a, b = float(t[max(i - 1, 0)]), float(t[min(i + 1, n - 1)])
-        out = minimize_scalar(
-            lambda x: attenuation(float(x))[0],
-            bounds=(a, b),
-            method="bounded",
-            options={"xatol": WORST_XTOL},
-        )
-        evaluations += int(out.nfev)
-        if out.fun < worst.attenuation_db:
-            x = float(out.x)
-            worst = WorstCase(float(out.fun), x, attenuation(x)[1])
-    return WorstCase(worst.attenuation_db, worst.temperature, worst.frequency_scale, evaluations)
+        while b - a > WORST_XTOL:
+            grid = np.linspace(a, b, ZOOM_POINTS)
+            gv, gs = sampled(grid)
+            evaluations += grid.size
+            k = int(np.argmin(gv))
+            if gv[k] < worst.attenuation_db:
+                worst = WorstCase(float(gv[k]), float(grid[k]), float(gs[k]))
+            a, b = float(grid[max(k - 1, 0)]), float(grid[min(k + 1, grid.size - 1)])
+    return replace(worst, evaluations=evaluations)
 
 
 # --------------------------------------------------------------------------------------------
