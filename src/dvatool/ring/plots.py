@@ -177,22 +177,26 @@ def plot_attenuation_vs_temperature(result: RingResult) -> Figure:
             )
         w = d.worst_case
         top.axhline(w.attenuation_db, color=color, lw=0.6, ls="-.", alpha=0.6)
+        scatter = f", host ×(1 ± {d.spec.frequency_scatter:g})" if d.spec.frequency_scatter else ""
         top.annotate(
-            f"worst {w.attenuation_db:.2f} dB at {w.temperature:.1f} °C",
+            f"worst {w.attenuation_db:.2f} dB at {w.temperature:.1f} °C{scatter}",
             (w.temperature, w.attenuation_db),
             xytext=(6, 6),
             textcoords="offset points",
             fontsize=8,
             color=color,
         )
-        bottom.plot(
-            t,
-            [p.tuned_frequency_hz for p in d.sweep],
-            "o-",
-            ms=3,
-            color=color,
-            label=f"f_a of {d.absorber.name}",
-        )
+        for k, part in enumerate(d.parts if len(d.parts) > 1 else [None]):
+            points = d.sweep if part is None else part.sweep
+            bottom.plot(
+                t,
+                [p.tuned_frequency_hz for p in points],
+                ["o-", "s-", "^-", "v-"][k % 4],
+                ms=3,
+                color=color,
+                alpha=1.0 - 0.2 * k,
+                label=f"f_a of {d.absorber.name if part is None else part.name}",
+            )
         bottom.axhline(
             modes[d.absorber.mode],
             color=color,
@@ -242,9 +246,9 @@ def plot_rings_section(design: RingDesign) -> Figure:
     spec = design.spec
     mm = 1e3
     ri, rmax, lmax = mm * spec.axle_radius, mm * spec.max_outer_radius, mm * spec.max_width
-    fig, ax = plt.subplots(figsize=(10.0, 5.6), layout="constrained")
+    fig, ax = plt.subplots(figsize=(7.0, 6.4), layout="constrained")
     gap = 0.02 * lmax
-    z0, z1 = -0.25 * lmax, 1.25 * lmax + gap * len(design.parts)
+    z0, z1 = -0.35 * lmax, 1.35 * lmax + gap * len(design.parts)
     ax.add_patch(Rectangle((z0, -ri), z1 - z0, 2 * ri, fc=AXLE, ec="0.4", hatch="//", lw=0.8))
     ax.add_patch(Rectangle((0, ri), lmax, rmax - ri, fill=False, ec="tab:red", ls="--", lw=0.8))
     ax.annotate(
@@ -272,18 +276,19 @@ def plot_rings_section(design: RingDesign) -> Figure:
             f"{p.name}\nh = {mm * g.layer_thickness:.3f}\nR = {big:.2f}\nL = {length:.2f}\n"
             f"f_a = {p.tuned_frequency_hz:.0f} Hz",
             (z + 0.5 * length, -big),
-            xytext=(0, -6),
+            xytext=(0, -6 - 64 * (k % 2)),
             textcoords="offset points",
             ha="center",
             va="top",
             fontsize=7.5,
             bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": METAL},
+            arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "0.4"},
         )
         z += length + (gap if k + 1 < len(design.parts) else 0.0)
     ax.axhline(0, color="k", lw=0.7, ls=(0, (8, 3, 1, 3)))
     ax.text(z0 + 0.02 * lmax, -0.5 * ri, "axle", fontsize=8, va="center")
     ax.set_xlim(z0, z1)
-    ax.set_ylim(-2.1 * rmax, 1.15 * rmax)
+    ax.set_ylim(-2.6 * rmax, 1.2 * rmax)
     ax.set_aspect("equal")
     ax.set_xlabel("axial position z [mm] (rings drawn with a small gap)")
     ax.set_ylabel("radius r [mm]")

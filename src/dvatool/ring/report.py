@@ -224,11 +224,11 @@ class RingReport:
         rings = {d.index: d for d in r.designs}
         ideal_db = self._ideal_db()
         records = []
-        for i, m in enumerate(r.mounted):
-            rec = absorber_record(r.model, m.absorber)
+        for i, a in enumerate(r.whole):
+            rec = absorber_record(r.model, a)
             if i in rings:
                 ring = ring_record(rings[i])
-                ring["equal_peak_attenuation_db"] = ideal_db.get(m.absorber.mode)
+                ring["equal_peak_attenuation_db"] = ideal_db.get(a.mode)
                 rec["ring"] = ring
             records.append(rec)
         return records
@@ -300,7 +300,12 @@ class RingReport:
     def material_rows(self) -> list[dict[str, Any]]:
         """The rings against the unconstrained optimum, with the keys of ``dvatool design``'s
         material-constrained table (``loss_factor_given``: the material's eta at f_a)."""
-        return [{**r, "loss_factor_given": r["loss_factor"]} for r in self.ring_rows()]
+        # one ring each: the comparison is of one spring against the free optimum
+        return [
+            {**r, "loss_factor_given": r["loss_factor"]}
+            for r in self.ring_rows()
+            if r["count"] == 1
+        ]
 
     def notes(self) -> list[str]:
         out = []

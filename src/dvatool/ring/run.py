@@ -167,6 +167,13 @@ class RingResult:
     modes: list[ModeResult]
     ideal: DesignResult
     warnings: list[str] = field(default_factory=list)
+    absorbers: list[Absorber] = field(default_factory=list)  # one per config absorber
+
+    @property
+    def whole(self) -> list[Absorber]:
+        """One absorber per config absorber: a ring absorber's rings together, the others as
+        designed."""
+        return self.absorbers or [m.absorber for m in self.mounted]
 
 
 def _constraints(spec: RingSpec, max_width: float | None = None) -> RingConstraints:
@@ -686,4 +693,5 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
         modes=modes,
         ideal=ideal,
         warnings=warnings,
+        absorbers=[built[i].absorber if i in built else a for i, a in enumerate(ideal_absorbers)],
     )
