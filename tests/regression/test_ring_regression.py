@@ -1,7 +1,9 @@
 """Pinned results of ``configs/ltn_inrets_bench_ring.toml`` (A1 as a butyl-60 ring).
 
 Golden numbers of this version (not published values): a change means the physics, the
-optimiser or the shipped butyl-60 data changed; check why before updating them.
+optimiser or the shipped butyl-60 data changed; check why before updating them. The
+design-temperature (material-optimum) ring is pinned with ``tuning = "material-optimum"``; the
+default worst-case ring over -20..50 degC beside it.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from dvatool.config import load_config
+from dvatool.config import load_config, parse_config
 from dvatool.materials.models import material_library
 from dvatool.ring.run import run_rings
 
@@ -19,8 +21,32 @@ CONFIG = Path(__file__).resolve().parents[2] / "configs" / "ltn_inrets_bench_rin
 
 @pytest.fixture(scope="module")
 def result():
+    raw = load_config(CONFIG).model_dump(exclude_none=True)
+    raw["absorbers"][0]["ring"]["tuning"] = "material-optimum"
+    config = parse_config(raw)
+    return run_rings(config, material_library(config), str(CONFIG))
+
+
+@pytest.fixture(scope="module")
+def robust():
     config = load_config(CONFIG)
     return run_rings(config, material_library(config), str(CONFIG))
+
+
+# Pinned on main after the merge with issue 15 (A2 at the gear, resonance peaks): the ring's
+# band peak is the resonance peak (ring.mounted.band_peaks) and A1 no longer shares its wheel
+# with A2's 5.9e-3 kg m^2, so the worst case moved from 5.72 dB (both ends) to 3.49 dB at 50 degC
+# and the design-temperature ring's from 4.78 to 2.19 dB (at -20 degC).
+def test_bench_worst_case_ring_pinned(robust):
+    d = robust.designs[0]
+    assert d.tuning == "worst-case" and d.sizing.feasible
+    assert d.ring.geometry.layer_thickness == pytest.approx(2.928e-3, rel=2e-3)
+    assert d.ring.geometry.width == pytest.approx(0.04, rel=1e-9)
+    assert d.worst_case.attenuation_db == pytest.approx(3.49, abs=0.02)
+    assert d.attenuation_db == pytest.approx(12.38, abs=0.02)
+    dt = d.design_temperature_tuning
+    assert dt.worst.attenuation_db == pytest.approx(2.19, abs=0.02)
+    assert dt.attenuation_db == pytest.approx(17.89, abs=0.02)
 
 
 # Re-pinned when A2 moved to the gear (Table 1's arrangement): A1's ring is tuned without A2's
