@@ -7,6 +7,9 @@ designs (leading axis). Angular frequency in rad/s.
 
 from __future__ import annotations
 
+import functools
+import math
+
 import numpy as np
 
 from dvatool.model.complexmath import complex_of_parts, reciprocal, reciprocal_of_parts
@@ -36,8 +39,18 @@ class ReceptanceKernel:
         mu = system.modal_inertias
         wk, zk = batch.natural_omega, batch.damping_ratio
         self.mu = [float(m) for m in mu]
-        self.stiff = [_column(mu[k] * wk[:, k] ** 2) for k in range(system.n_modes)]
-        self.visc = [_column(2.0 * mu[k] * zk[:, k] * wk[:, k]) for k in range(system.n_modes)]
+        nm = system.n_modes
+        if self.n:
+            constant = (wk.max(axis=0) == wk.min(axis=0)) & (zk.max(axis=0) == zk.min(axis=0))
+        else:
+            constant = np.ones(nm, dtype=bool)
+        first_w = wk[0] if self.n else np.zeros(nm)
+        first_z = zk[0] if self.n else np.zeros(nm)
+        self.stiff = [float(mu[k] * first_w[k] ** 2) for k in range(nm)]
+        self.visc = [float(2.0 * mu[k] * first_z[k] * first_w[k]) for k in range(nm)]
+        for k in np.flatnonzero(~constant):
+            self.stiff[k] = mu[k] * wk[:, k] ** 2
+            self.visc[k] = 2.0 * mu[k] * zk[:, k] * wk[:, k]
         n_abs = system.n_absorbers
         self.n_abs = n_abs
         self.kappa = [
@@ -48,6 +61,7 @@ class ReceptanceKernel:
         self.inv_j = [_column(1.0 / batch.inertia[:, a]) for a in range(n_abs)]
         self.ring = _ring_columns(system, batch)
         self.where, self.phi, self.pairs = _station_pairs(system.shapes)
+        self.series = _FarModes.of(self.phi, self.pairs, mu, first_w, first_z, constant)
 
     def take(self, index: np.ndarray) -> ReceptanceKernel:
         """The same kernel for a subset of the designs."""
@@ -65,11 +79,19 @@ class ReceptanceKernel:
     def host(self, w: np.ndarray, order: int) -> dict[tuple[int, int], list[np.ndarray]]:
         """The host's receptance between every needed station pair, and its derivatives:
         the modal sum of ``phi_k(x) phi_k(y) q_k`` with ``q_k = 1 / (k_k + j omega c_k -
-        omega^2 mu_k)``."""
+        omega^2 mu_k)``; the modes far above |omega| that every design shares summed as one
+        power series (:class:`_FarModes`, within 1e-13 of their static residual)."""
         real = not np.iscomplexobj(w)
         w2 = w * w
         out: dict[tuple[int, int], list] = {p: [0.0] * (order + 1) for p in self.pairs}
-        for k, mu in enumerate(self.mu):
+        modes: range | np.ndarray = range(len(self.mu))
+        if self.series is not None:
+            reach = float(np.max(np.abs(w))) if np.size(w) else 0.0
+            summed = self.series.add(out, w, order, reach)
+            if summed is not None:
+                modes = summed
+        for k in modes:
+            mu = self.mu[k]
             visc = self.visc[k]
             undamped = np.ndim(visc) == 0 and visc == 0.0
             if real and undamped:  # e.g. the rigid-body mode: q is real
@@ -130,6 +152,123 @@ class ReceptanceKernel:
             return [self.r2 * _full(v, self.n) for v in h[(self.where[0], self.where[0])]]
         out = _woodbury(h, self.compliances(w, order), self.where, self.r2, order, self.n)
         return [_full(v, self.n) for v in out]
+
+
+SERIES_TOL = 1e-13  # truncation of the far-mode series, relative to their static residual
+SERIES_RATIO = 0.2  # a mode enters the series when |omega| <= SERIES_RATIO omega_k
+SERIES_MIN_MODES = 12  # fewer far modes are cheaper summed one by one
+SERIES_MAX_DEGREE = 40
+
+
+class _FarModes:
+    """The modes far above the evaluated frequencies, shared by every design, as one power
+    series in omega per station pair.
+
+    ``1 / (mu (omega_k^2 + 2 j zeta omega_k omega - omega^2)) = sum_n a_n omega^n`` with
+    ``a_0 = 1 / (mu omega_k^2)``, ``a_1 = -2 j zeta a_0 / omega_k``,
+    ``a_n = (a_(n-2) - 2 j zeta omega_k a_(n-1)) / omega_k^2``; both roots of the
+    denominator have modulus omega_k (zeta < 1), so ``|a_n| <= (n + 1) / (mu omega_k^(n+2))``
+    and for ``|omega| <= rho omega_k`` the sum truncated after degree N is off by at most
+    ``sum_(n>N) (n + 1) rho^n`` times the mode's static compliance ``1 / (mu omega_k^2)``
+    (and its derivatives by ``sum n (n + 1) rho^(n-1)`` / omega_k, ``sum (n-1) n (n + 1)
+    rho^(n-2)`` / omega_k^2). Modes enter when ``|omega| <= SERIES_RATIO omega_k`` for every
+    frequency of the call; N is the smallest degree whose bound (order 2 included) is below
+    ``SERIES_TOL``: the far modes' sum is then exact to 1e-13 of their static residual, far
+    below the peak finder's tolerance (1e-4 in log|R|^2). The coefficients of every prefix of
+    the modes (sorted from the highest) are summed once; an evaluation costs N
+    multiply-adds per station pair instead of a few operations per mode.
+    """
+
+    def __init__(self, order_k, omega_k, cumulative, scale, n_modes) -> None:
+        self.n_modes = n_modes
+        self.order_k = order_k  # mode indices, highest omega_k first
+        self.omega_k = omega_k  # their omega_k, descending
+        self.cumulative = cumulative  # {pair: (n_far, degree + 1) complex}, scaled by scale^n
+        self.scale = scale
+
+    @classmethod
+    def of(cls, phi, pairs, mu, wk, zk, constant) -> _FarModes | None:
+        far = np.flatnonzero(constant & (wk > 0.0) & (zk < 1.0))
+        if far.size < SERIES_MIN_MODES:
+            return None
+        far = far[np.argsort(-wk[far], kind="stable")]
+        w, z, m = wk[far], zk[far], mu[far]
+        scale = float(w[-1])  # coefficients in t = omega / scale stay of order 1 / (mu w^2)
+        coef = np.empty((far.size, SERIES_MAX_DEGREE + 1), dtype=complex)
+        c0 = m * w * w
+        c1 = 2j * m * z * w
+        coef[:, 0] = 1.0 / c0
+        coef[:, 1] = -c1 * coef[:, 0] / c0
+        for n in range(2, SERIES_MAX_DEGREE + 1):
+            coef[:, n] = (m * coef[:, n - 2] - c1 * coef[:, n - 1]) / c0
+        coef *= scale ** np.arange(SERIES_MAX_DEGREE + 1)
+        cumulative = {
+            p: np.cumsum((phi[far, p[0]] * phi[far, p[1]])[:, None] * coef, axis=0) for p in pairs
+        }
+        return cls(far, w, cumulative, scale, len(wk))
+
+    def add(self, out: dict, w: np.ndarray, order: int, reach: float) -> np.ndarray | None:
+        """Add the series of the modes with ``reach <= SERIES_RATIO omega_k`` to ``out``;
+        returns the indices of the modes left to sum one by one (None: series not used)."""
+        count = int(np.searchsorted(-self.omega_k, -reach / SERIES_RATIO, side="right"))
+        if count < SERIES_MIN_MODES:
+            return None
+        # rho rounded up to a multiple of 1/256: the degree is cached, and only grows
+        rho = math.ceil(256.0 * reach / float(self.omega_k[count - 1])) / 256.0
+        degree = _series_degree(rho)
+        if degree is None:
+            return None
+        t = w / self.scale
+        real = not np.iscomplexobj(w)
+        n = np.arange(degree + 1)
+        for p, acc in out.items():
+            c = self.cumulative[p][count - 1, : degree + 1]
+            terms = [_horner(c, t, real)]
+            if order >= 1:
+                terms.append(_horner(c[1:] * n[1:], t, real) / self.scale)
+            if order >= 2:
+                terms.append(_horner(c[2:] * (n[2:] * n[1:-1]), t, real) / self.scale**2)
+            for i, v in enumerate(terms):
+                acc[i] = acc[i] + v
+        left = np.ones(self.n_modes, dtype=bool)
+        left[self.order_k[:count]] = False
+        return np.flatnonzero(left)
+
+
+@functools.lru_cache(maxsize=512)
+def _series_degree(rho: float) -> int | None:
+    """Smallest degree N whose truncation bounds (R, R', R'') are below SERIES_TOL."""
+    if rho >= 1.0:
+        return None
+    n = np.arange(SERIES_MAX_DEGREE + 200, dtype=float)
+    for degree in range(2, SERIES_MAX_DEGREE + 1):
+        tail = n[degree + 1 :]
+        bound = max(
+            float(np.sum((tail + 1) * rho**tail)),
+            float(np.sum(tail * (tail + 1) * rho ** (tail - 1))),
+            float(np.sum((tail - 1) * tail * (tail + 1) * rho ** (tail - 2))),
+        )
+        if bound <= SERIES_TOL:
+            return degree
+    return None
+
+
+def _horner(c: np.ndarray, t, real: bool):
+    """sum_n c_n t^n (c complex); real t in two real Horner chains."""
+    if real:
+        re = np.full(np.shape(t), c[-1].real)
+        im = np.full(np.shape(t), c[-1].imag)
+        for v in c[-2::-1]:
+            re *= t
+            re += v.real
+            im *= t
+            im += v.imag
+        return complex_of_parts(re, im)
+    acc = np.full(np.shape(t), c[-1], dtype=complex)
+    for v in c[-2::-1]:
+        acc *= t
+        acc += v
+    return acc
 
 
 def _ring_columns(system: PeakSystem, batch: DesignBatch) -> list[tuple | None]:

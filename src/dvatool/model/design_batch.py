@@ -105,7 +105,7 @@ class DesignBatch:
         return DesignBatch(empty, empty, empty, empty, self.natural_omega, self.damping_ratio)
 
 
-_VECTOR_FIELDS = (
+VECTOR_FIELDS = (
     "inertia",
     "stiffness",
     "damping",
@@ -118,7 +118,7 @@ _VECTOR_FIELDS = (
 def design_vector(batch: DesignBatch) -> np.ndarray:
     """Every design quantity side by side (n, 4 n_abs + 2 n_modes): J, k, c, eta, omega_k,
     zeta_k (SI; the order of :class:`DesignBatch`)."""
-    return np.concatenate([getattr(batch, name) for name in _VECTOR_FIELDS], axis=1)
+    return np.concatenate([getattr(batch, name) for name in VECTOR_FIELDS], axis=1)
 
 
 def batch_from_vector(x: np.ndarray, n_abs: int, n_modes: int) -> DesignBatch:

@@ -20,12 +20,21 @@ import numpy as np
 
 from dvatool.model.batch_receptance import ReceptanceKernel, receptance
 from dvatool.model.complexmath import reciprocal
-from dvatool.model.design_batch import DesignBatch, PeakSystem, batch_from_vector, design_vector
+from dvatool.model.design_batch import (
+    VECTOR_FIELDS,
+    DesignBatch,
+    PeakSystem,
+    batch_from_vector,
+    design_vector,
+)
 from dvatool.model.poles import (
     coupled_poles,
+    exact_poles,
     host_poles,
     poles_near_band,
+    pole_jacobian,
     positive_frequency_poles,
+    reduced_coupled_poles,
     ring_poles,
     track_poles,
 )
@@ -46,71 +55,109 @@ class PoleSeeds:
     """A nominal design's positive-frequency poles and their first derivatives with respect
     to every design quantity: the predictor ``p ~ p0 + (x - x0) @ jacobian``. ``offsets``:
     where the nominal's local maximum of |R| near each pole lies, ``(f_peak - Re p) / |Im p|``
-    (a better start for the peak search of a nearby design than Re p itself)."""
+    (a better start for the peak search of a nearby design than Re p itself). ``peaks`` and
+    ``peak_jacobian`` predict that maximum linearly, for the design quantities listed in
+    ``peak_columns`` only (the ones a study varies)."""
 
     poles: np.ndarray  # (m,) [rad/s]
     vector: np.ndarray  # (q,) x0
     jacobian: np.ndarray  # (q, m)
     offsets: np.ndarray | None = None  # (m,) [-]
     peaks: np.ndarray | None = None  # (m,) nominal local maximum near each pole [rad/s]
-    peak_jacobian: np.ndarray | None = None  # (q, m) its derivatives; NaN: not predicted
+    peak_jacobian: np.ndarray | None = None  # (len(peak_columns), m); NaN: not predicted
+    peak_columns: np.ndarray | None = None  # indices into x of peak_jacobian's rows
+
+    def _changes(self, batch: DesignBatch) -> tuple[np.ndarray, np.ndarray]:
+        """The design quantities that differ from the nominal (indices into x) and their
+        changes (n, len(used)), without building the whole (n, q) design vector."""
+        used: list[int] = []
+        blocks: list[np.ndarray] = []
+        start = 0
+        for name in VECTOR_FIELDS:
+            values = getattr(batch, name)
+            width = values.shape[1]
+            x0 = self.vector[start : start + width]
+            moved = np.flatnonzero(np.any(values != x0, axis=0))
+            if moved.size:
+                used.extend(start + moved)
+                blocks.append(values[:, moved] - x0[moved])
+            start += width
+        dx = np.concatenate(blocks, axis=1) if blocks else np.zeros((len(batch), 0))
+        return np.asarray(used, dtype=int), dx
 
     def predict_peaks(self, batch: DesignBatch) -> np.ndarray | None:
         """Linear prediction of each pole's local maximum of |R| for every design (n, m)
-        (NaN where the nominal maximum is not this pole's own); None without peak data."""
+        (NaN where the nominal maximum is not this pole's own); None without peak data or
+        when the batch varies a quantity without a peak derivative."""
         if self.peaks is None or self.peak_jacobian is None:
             return None
-        dx = design_vector(batch) - self.vector
-        used = np.flatnonzero(np.any(dx != 0.0, axis=0))
+        used, dx = self._changes(batch)
         if used.size == 0:
             return np.broadcast_to(self.peaks, (len(batch), self.peaks.size)).copy()
-        return self.peaks + dx[:, used] @ self.peak_jacobian[used]
+        columns = np.arange(self.vector.size) if self.peak_columns is None else self.peak_columns
+        rows = np.searchsorted(columns, used)
+        if np.any(rows >= columns.size) or np.any(
+            columns[np.minimum(rows, columns.size - 1)] != used
+        ):
+            return None
+        return self.peaks + dx @ self.peak_jacobian[rows]
 
     def predict(self, batch: DesignBatch) -> np.ndarray:
-        dx = design_vector(batch) - self.vector
-        used = np.flatnonzero(np.any(dx != 0.0, axis=0))
+        used, dx = self._changes(batch)
         if used.size == 0:
             return np.broadcast_to(self.poles, (len(batch), self.poles.size)).copy()
-        return self.poles + dx[:, used] @ self.jacobian[used]
+        return self.poles + dx @ self.jacobian[used]
 
 
-def pole_seeds(system: PeakSystem, nominal: DesignBatch, *, step: float = 1e-6) -> PoleSeeds:
-    """Poles of a one-row ``nominal`` batch and their derivatives by finite differences of
-    :func:`~dvatool.model.poles.coupled_poles` (one eigenvalue problem per design quantity)."""
+def pole_seeds(
+    system: PeakSystem,
+    nominal: DesignBatch,
+    *,
+    columns: np.ndarray | None = None,
+    upto: float | None = None,
+) -> PoleSeeds:
+    """Poles of a one-row ``nominal`` batch and their derivatives.
+
+    The poles: every positive-frequency pole (the full eigenproblem, :func:`coupled_poles`),
+    or with ``upto`` [rad/s] those with Re p <= upto only, from an eigenproblem of the modes
+    below 3 upto polished to the exact poles of the full model
+    (:func:`~dvatool.model.poles.reduced_coupled_poles`). Their derivatives with respect to
+    every design quantity in closed form (:func:`~dvatool.model.poles.pole_jacobian`).
+    The peak predictor (each pole's nominal local maximum and its derivatives, by finite
+    differences of :func:`refine_maxima`) for the design quantities ``columns`` (indices into
+    :func:`~dvatool.model.design_batch.design_vector`; default all), the ones a study varies.
+    Cost: one reduced eigenproblem plus O(len(columns) n_modes) receptance evaluations per
+    pole, linear in the model size.
+    """
     scale = float(np.max(nominal.natural_omega))
-    p0 = positive_frequency_poles(coupled_poles(system, nominal), scale)[0]
-    p0 = p0[np.isfinite(p0)]
+    if upto is None:
+        p0 = positive_frequency_poles(coupled_poles(system, nominal), scale)[0]
+        p0 = p0[np.isfinite(p0)]
+    else:
+        p0 = reduced_coupled_poles(system, nominal, upto)[0]
     x0 = design_vector(nominal)[0]
     q = x0.size
-    na, nm = system.n_absorbers, system.n_modes
-    h = step * np.where(x0 != 0.0, np.abs(x0), 1.0)
-    shifted = x0 + np.diag(h)
-    all_poles = coupled_poles(system, batch_from_vector(shifted, na, nm))
-    jac = np.zeros((q, p0.size), dtype=complex)
-    for j in range(q):
-        cand = all_poles[j]
-        nearest = np.argmin(np.abs(cand[None, :] - p0[:, None]), axis=1)
-        with np.errstate(all="ignore"):
-            jac[j] = (cand[nearest] - p0) / h[j]
-    # a derivative that did not come out finite only weakens the predictor (tracking and the
-    # eigenvalue fallback still decide)
-    jac[~np.isfinite(jac)] = 0.0
+    jac = pole_jacobian(system, nominal, p0)
+    columns = np.arange(q) if columns is None else np.unique(np.asarray(columns, dtype=int))
     width = np.abs(p0.imag)
     offsets = np.zeros(p0.size)
     peaks = np.full(p0.size, np.nan)
-    peak_jac = np.full((q, p0.size), np.nan)
+    peak_jac = np.full((columns.size, p0.size), np.nan)
     # the peak predictor's finite-difference step: large enough against the (1e-13-converged)
     # peak location's noise, small enough for a linear model
-    hp = 1e-4 * np.where(x0 != 0.0, np.abs(x0), 1.0)
-    both = batch_from_vector(np.vstack([x0[None, :], x0 + np.diag(hp)]), na, nm)
+    hp = 1e-4 * np.where(x0[columns] != 0.0, np.abs(x0[columns]), 1.0)
+    shifted = np.repeat(x0[None, :], columns.size + 1, axis=0)
+    shifted[1 + np.arange(columns.size), columns] += hp
+    both = batch_from_vector(shifted, system.n_absorbers, system.n_modes)
     if nominal.temperature is not None:
-        both = replace(both, temperature=np.repeat(nominal.temperature, q + 1, axis=0))
+        both = replace(both, temperature=np.repeat(nominal.temperature, columns.size + 1, axis=0))
+    count = columns.size + 1
     for j in range(p0.size):
         lo = max(p0[j].real - 4.0 * width[j], 1e-3 * p0[j].real)
         hi = p0[j].real + 4.0 * width[j]
-        start = np.broadcast_to(p0[None, j : j + 1], (q + 1, 1))
+        start = np.broadcast_to(p0[None, j : j + 1], (count, 1))
         found = refine_maxima(
-            system, both, np.full(q + 1, lo), np.full(q + 1, hi), start, iterations=40, tol=1e-13
+            system, both, np.full(count, lo), np.full(count, hi), start, iterations=40, tol=1e-13
         )
         offset = (found.omega[0] - p0[j].real) / width[j]
         # only a maximum within half a bandwidth belongs to this pole for sure (further away
@@ -124,7 +171,7 @@ def pole_seeds(system: PeakSystem, nominal: DesignBatch, *, step: float = 1e-6) 
     if not np.all(np.isfinite(peaks)):
         keep = np.isfinite(peaks)
         peak_jac[:, ~keep] = 0.0
-    return PoleSeeds(p0, x0, jac, offsets, peaks, peak_jac)
+    return PoleSeeds(p0, x0, jac, offsets, peaks, peak_jac, columns)
 
 
 def refine_maxima(
@@ -137,6 +184,7 @@ def refine_maxima(
     starts: np.ndarray | None = None,
     iterations: int = 12,
     tol: float = 3e-3,
+    kernel: ReceptanceKernel | None = None,
 ) -> BandPeak:
     """Largest |R| on [lo, hi] per design, from local searches started at Re(poles).
 
@@ -151,13 +199,16 @@ def refine_maxima(
     lo, hi : ndarray (n,), band edges. [rad/s]
     poles : ndarray (n, m), poles whose real parts start the searches (NaN: unused). [rad/s]
     starts : ndarray (n, m), optional better starting frequencies than Re(poles). [rad/s]
+    kernel : optional, ``ReceptanceKernel(system, batch)`` built already (it is built once
+        and shared by every pole's search).
     """
     n = len(batch)
     lo = np.broadcast_to(np.asarray(lo, dtype=float), (n,))
     hi = np.broadcast_to(np.asarray(hi, dtype=float), (n,))
-    best = np.abs(receptance(system, _shared(lo), batch))
+    full = ReceptanceKernel(system, batch) if kernel is None else kernel
+    best = np.abs(full.evaluate(_shared(lo), 0)[0])
     best_w = lo.copy()
-    edge = np.abs(receptance(system, _shared(hi), batch))
+    edge = np.abs(full.evaluate(_shared(hi), 0)[0])
     better = edge > best
     best = np.where(better, edge, best)
     best_w = np.where(better, hi, best_w)
@@ -167,7 +218,7 @@ def refine_maxima(
         if idx.size == 0:
             continue
         every = idx.size == n
-        kernel = ReceptanceKernel(system, batch if every else batch.rows(idx))
+        kernel = full if every else full.take(idx)
         start = (
             p.real if starts is None else np.where(np.isfinite(starts[:, j]), starts[:, j], p.real)
         )
@@ -268,9 +319,10 @@ def band_peaks(
         poles = ring_poles(system, batch, lo, hi)
         peak = refine_maxima(system, batch, lo, hi, poles)
         return BandPeak(peak.magnitude, peak.omega, n)
+    kernel = None
     if batch.inertia.shape[1] == 0:
         system = system.without_absorbers()
-        poles = host_poles(batch)
+        poles = host_poles(_modes_near(batch, lo, hi))
     elif seeds is None:
         poles = positive_frequency_poles(coupled_poles(system, batch), scale)
         fallback = n
@@ -284,13 +336,14 @@ def band_peaks(
         keep = near.any(axis=0)
         predicted = predicted[:, keep]
         offsets = seeds.offsets[keep] if seeds.offsets is not None else np.zeros(keep.sum())
-        poles, ok = track_poles(system, batch, predicted)
+        kernel = ReceptanceKernel(system, batch)
+        poles, ok = track_poles(system, batch, predicted, kernel=kernel)
         with np.errstate(invalid="ignore"):
             ok &= np.all(np.abs(poles - predicted) <= 0.1 * np.abs(predicted), axis=1)
         bad = np.flatnonzero(~ok)
         fallback = int(bad.size)
         if bad.size:
-            exact = positive_frequency_poles(coupled_poles(system, batch.rows(bad)), scale)
+            exact = exact_poles(system, batch.rows(bad), 2.0 * float(np.max(hi)))
             width = max(poles.shape[1], exact.shape[1])
             merged = np.full((n, width), np.nan + 0j)
             merged[:, : poles.shape[1]] = poles
@@ -314,5 +367,21 @@ def band_peaks(
             starts[:, :m] = np.where(close, pp, starts[:, :m])
         if fallback:
             starts[bad] = np.nan
-    peak = refine_maxima(system, batch, lo, hi, poles, starts=starts)
+    peak = refine_maxima(system, batch, lo, hi, poles, starts=starts, kernel=kernel)
     return BandPeak(peak.magnitude, peak.omega, fallback)
+
+
+def _modes_near(batch: DesignBatch, lo: np.ndarray, hi: np.ndarray) -> DesignBatch:
+    """The batch restricted to the host modes whose pole can come within three
+    half-bandwidths of the band for some design (the test of
+    :func:`~dvatool.model.poles.poles_near_band`, bounded per mode from the extremes of
+    omega_k and zeta_k over the designs: Re p + 3 Im p <= omega_k (1 + 3 zeta_k) and
+    Re p - 3 Im p >= omega_k (sqrt(1 - zeta_k^2) - 3 zeta_k)); the other modes' poles would be
+    skipped anyway. Only the poles are taken from it; |R| is evaluated on every mode."""
+    wk, zk = batch.natural_omega, batch.damping_ratio
+    if wk.shape[1] <= 8 or len(batch) == 0:
+        return batch
+    w_max, w_min, z_max = wk.max(axis=0), wk.min(axis=0), zk.max(axis=0)
+    low = w_min * (np.sqrt(np.clip(1.0 - z_max**2, 0.0, None)) - 3.0 * z_max)
+    keep = (w_max * (1.0 + 3.0 * z_max) > np.min(lo)) & (low < np.max(hi))
+    return replace(batch, natural_omega=wk[:, keep], damping_ratio=zk[:, keep])

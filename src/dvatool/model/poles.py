@@ -89,6 +89,7 @@ def track_poles(
     *,
     iterations: int = 8,
     tol: float = 0.3,
+    kernel: ReceptanceKernel | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Poles of each design by Newton's method on ``1 / R``, from predicted poles.
 
@@ -105,13 +106,15 @@ def track_poles(
         converging quadratically, the pole is then within ~tol^2 |Im p|, and it only has to
         start the peak search inside its peak.
 
+    kernel : optional, ``ReceptanceKernel(system, batch)`` built already.
+
     Returns
     -------
     poles (n, m) complex [rad/s]; ok (n,) bool, True where the tracking is conclusive.
     """
     p = np.array(start, dtype=complex)
     n, m = p.shape
-    kernel = ReceptanceKernel(system, batch)
+    kernel = ReceptanceKernel(system, batch) if kernel is None else kernel
     converged = np.zeros((n, m), dtype=bool)
     with np.errstate(all="ignore"):
         for j in range(m):
@@ -207,3 +210,156 @@ def ring_poles(
             ok &= np.abs(moved[:, 0] - p[idx]) <= 0.25 * np.abs(p[idx])
         poles[idx, j] = np.where(ok, moved[:, 0], p[idx])
     return poles
+
+
+def reduced_coupled_poles(system: PeakSystem, batch: DesignBatch, upto: float) -> np.ndarray:
+    """Poles below ``upto`` [rad/s] of one design from an eigenproblem of reduced size.
+
+    Host modes with omega_k > 3 upto are left out of the companion matrix and replaced by
+    their static residual at the absorber stations, ``G = sum phi_D phi_D^T / (mu_k
+    omega_k^2)`` (at most n_abs pseudo-modes at the lowest left-out frequency omega_r with
+    that static compliance: exact at omega = 0, off by about (omega / omega_r)^2 <= 1/9 of the
+    residual, itself a small part of the coupling), every absorber is kept. The eigenvalues
+    are only starting points: :func:`track_poles` on the FULL receptance (every mode)
+    converges them to the exact poles (Newton's step below 1e-10 of the half-bandwidth);
+    where that is not conclusive the full eigenproblem is solved instead. The cost is that of
+    the modes near the band, not of the model. Returns the positive-frequency poles that can
+    reach below ``upto`` within three half-bandwidths (Re p - 3 |Im p| <= upto) and lie
+    below 2 upto, (1, m). [rad/s]
+    """
+    if len(batch) != 1:
+        raise ValueError("reduced_coupled_poles takes a one-design batch")
+    scale = float(np.max(batch.natural_omega)) if batch.natural_omega.size else 1.0
+    keep = np.flatnonzero(batch.natural_omega[0] <= 3.0 * upto)
+    if keep.size == system.n_modes:
+        p = positive_frequency_poles(coupled_poles(system, batch), scale)[0]
+        p = p[np.isfinite(p) & (p.real - 3.0 * np.abs(p.imag) <= upto) & (p.real <= 2 * upto)]
+        return p[None, :]
+    far = np.setdiff1d(np.arange(system.n_modes), keep)
+    wf = batch.natural_omega[0, far]
+    phi_d = system.shapes[far, 1:]
+    residual = (phi_d.T / (system.modal_inertias[far] * wf**2)) @ phi_d  # G (n_abs, n_abs)
+    lam, vec = np.linalg.eigh(residual)
+    big = lam > 1e-12 * max(float(lam.max()), 0.0) if lam.size else lam > 0
+    w_r = float(wf.min())
+    pseudo = np.zeros((int(big.sum()), 1 + system.n_absorbers))
+    pseudo[:, 1:] = vec[:, big].T
+    shapes = np.vstack([system.shapes[keep], pseudo])
+    inertias = np.concatenate([system.modal_inertias[keep], 1.0 / (lam[big] * w_r**2)])
+    small = replace(system, shapes=shapes, modal_inertias=inertias)
+    ones = np.ones((1, pseudo.shape[0]))
+    sub = replace(
+        batch,
+        natural_omega=np.hstack([batch.natural_omega[:, keep], w_r * ones]),
+        damping_ratio=np.hstack([batch.damping_ratio[:, keep], 0.0 * ones]),
+    )
+    p = positive_frequency_poles(coupled_poles(small, sub), scale)[0]
+    # a pole above 2 upto has its maximum of |R| far above the band whatever its damping
+    # (the pseudo-modes' own heavily damped poles are among them)
+    p = p[np.isfinite(p) & (p.real - 3.0 * np.abs(p.imag) <= 1.2 * upto) & (p.real <= 2 * upto)]
+    exact, ok = track_poles(system, batch, p[None, :], iterations=40, tol=1e-10)
+    with np.errstate(invalid="ignore"):
+        ok &= np.all(np.abs(exact - p) <= 0.1 * np.abs(p))
+    if not ok[0]:
+        p = positive_frequency_poles(coupled_poles(system, batch), scale)[0]
+        exact = p[None, np.isfinite(p)]
+    within = (exact[0].real - 3.0 * np.abs(exact[0].imag) <= upto) & (exact[0].real <= 2 * upto)
+    return exact[:, within]
+
+
+def pole_jacobian(system: PeakSystem, nominal: DesignBatch, poles: np.ndarray) -> np.ndarray:
+    """Derivatives of simple poles with respect to every design quantity, in closed form.
+
+    A coupled pole p is a zero of ``det S(omega)``, ``S = diag(1/Z_a) + H_DD`` (the Woodbury
+    matrix of physics.md §2, complex symmetric, n_abs x n_abs): with y the null vector of
+    S(p) (``S y = 0``, and ``y^T S = 0`` by symmetry), the implicit-function theorem gives
+    ``dp/dx = -(y^T dS/dx y) / (y^T dS/domega y)`` - the eigenvector-pair formula of the
+    state-space form, reduced to the absorber stations. ``dS/dx`` is diagonal for an
+    absorber quantity (``d(1/kappa_a)/dx``, ``1 / (omega^2 J_a^2)`` for J_a) and
+    ``phi_k(D) phi_k(D)^T dq_k/dx`` for mode k's omega_k and zeta_k, so the cost is
+    O(n_modes n_abs^2) per pole. A host mode with no amplitude at any absorber
+    (S regular at its pole) keeps its closed-form host pole
+    ``omega_k (sqrt(1 - zeta_k^2) + j zeta_k)`` and its derivatives. Constant springs only
+    (ring springs: the springs are taken at their constant k_a, c_a, as by
+    :func:`coupled_poles`).
+
+    Parameters
+    ----------
+    nominal : one design.
+    poles : ndarray (m,), its poles (exact, e.g. from :func:`reduced_coupled_poles`). [rad/s]
+
+    Returns
+    -------
+    ndarray (4 n_abs + 2 n_modes, m) complex, rows in the order of
+    :func:`dvatool.model.design_batch.design_vector`. [rad/s per unit of each quantity]
+    """
+    nm, na = system.n_modes, system.n_absorbers
+    p = np.asarray(poles, dtype=complex)
+    m = p.size
+    jac = np.zeros((4 * na + 2 * nm, m), dtype=complex)
+    if m == 0:
+        return jac
+    mu = system.modal_inertias
+    wk, zk = nominal.natural_omega[0], nominal.damping_ratio[0]
+    ja, ka = nominal.inertia[0], nominal.stiffness[0]
+    ca, eta = nominal.damping[0], nominal.loss_factor[0]
+    phi = system.shapes[:, 1:]  # (nm, na)
+    pp = np.einsum("ka,kb->kab", phi, phi)  # (nm, na, na)
+    w = p[:, None]  # (m, 1)
+    den = mu * (wk**2 - w**2) + 1j * (2.0 * mu * zk * wk) * w  # (m, nm)
+    q = 1.0 / den
+    q2 = q * q
+    dq_dw = -q2 * (-2.0 * mu * w + 1j * 2.0 * mu * zk * wk)
+    dq_dwk = -q2 * (2.0 * mu * wk + 1j * 2.0 * mu * zk * w)
+    dq_dzk = -q2 * (1j * 2.0 * mu * wk * w)
+    kappa = ka * (1.0 + 1j * eta) + 1j * w * ca  # (m, na)
+    ik2 = 1.0 / kappa**2
+    s = np.einsum("mk,kab->mab", q, pp)
+    s[:, np.arange(na), np.arange(na)] += 1.0 / kappa - 1.0 / (w**2 * ja)
+    s_w = np.einsum("mk,kab->mab", dq_dw, pp)
+    s_w[:, np.arange(na), np.arange(na)] += -1j * ca * ik2 + 2.0 / (w**3 * ja)
+    values, vectors = np.linalg.eig(s)
+    pick = np.argmin(np.abs(values), axis=1)
+    y = vectors[np.arange(m), :, pick]  # (m, na)
+    size = np.linalg.norm(s.reshape(m, -1), axis=1)
+    coupled = np.abs(values[np.arange(m), pick]) <= 1e-6 * size
+    denom = np.einsum("ma,mab,mb->m", y, s_w, y)
+    y2 = y * y
+    with np.errstate(all="ignore"):
+        scale = -1.0 / denom
+        jac[0:na] = (scale[:, None] * y2 / (w**2 * ja**2)).T  # J_a
+        jac[na : 2 * na] = (scale[:, None] * y2 * (-(1.0 + 1j * eta) * ik2)).T  # k_a
+        jac[2 * na : 3 * na] = (scale[:, None] * y2 * (-1j * w * ik2)).T  # c_a
+        jac[3 * na : 4 * na] = (scale[:, None] * y2 * (-1j * ka * ik2)).T  # eta_a
+        ypy = np.einsum("ma,kab,mb->mk", y, pp, y)  # (m, nm)
+        jac[4 * na : 4 * na + nm] = (scale[:, None] * ypy * dq_dwk).T
+        jac[4 * na + nm :] = (scale[:, None] * ypy * dq_dzk).T
+    # host modes that no absorber sees: their own closed-form pole
+    host = host_poles(nominal)[0]
+    for j in np.flatnonzero(~coupled):
+        k = int(np.argmin(np.abs(host - p[j])))
+        jac[:, j] = 0.0
+        if abs(host[k] - p[j]) <= 1e-6 * abs(p[j]):
+            root = np.sqrt(max(1.0 - zk[k] ** 2, 0.0))
+            jac[4 * na + k, j] = root + 1j * zk[k]
+            jac[4 * na + nm + k, j] = wk[k] * (-zk[k] / root + 1j) if root > 0 else 0.0
+    jac[~np.isfinite(jac)] = 0.0
+    return jac
+
+
+def exact_poles(system: PeakSystem, batch: DesignBatch, upto: float) -> np.ndarray:
+    """Every design's own poles that can reach below ``upto`` [rad/s] (positive frequency,
+    NaN-padded (n, m)): :func:`coupled_poles` on the whole batch when every mode lies below
+    3 upto, otherwise design by design from :func:`reduced_coupled_poles` (exact poles of the
+    full model at the cost of the modes near the band)."""
+    scale = float(np.max(batch.natural_omega)) if batch.natural_omega.size else 1.0
+    if np.all(batch.natural_omega <= 3.0 * upto):
+        return positive_frequency_poles(coupled_poles(system, batch), scale)
+    rows = [
+        reduced_coupled_poles(system, batch.rows(slice(i, i + 1)), upto)[0]
+        for i in range(len(batch))
+    ]
+    out = np.full((len(batch), max(max((r.size for r in rows), default=0), 1)), np.nan + 0j)
+    for i, r in enumerate(rows):
+        out[i, : r.size] = r
+    return out

@@ -157,10 +157,41 @@ def make_study(
         perturbed=perturbed,
         system=system,
         nominal=nominal,
-        seeds=pole_seeds(system, nominal),
+        seeds=pole_seeds(
+            system,
+            nominal,
+            columns=_varied_columns(model, mode, perturbed, len(absorbers)),
+            upto=_seed_window(model, mode),
+        ),
         temperature=float(temperature) if rings else None,
         note=note,
     )
+
+
+def _varied_columns(model: TorsionModel, mode: int, perturbed: tuple[int, ...], n_abs: int):
+    """Indices into the design vector (J, k, c, eta per absorber, omega_k, zeta_k per mode) of
+    the quantities a study's parameters change: J, k, c of the perturbed absorbers and the
+    studied mode's omega_k and zeta_k (:data:`PARAMETERS`; temperature acts through the ring
+    springs, which do not use the seeds)."""
+    k = model.mode_position(mode)
+    nm = model.n_modes
+    cols = [b * n_abs + a for b in range(3) for a in perturbed]
+    return np.array(sorted(cols + [4 * n_abs + k, 4 * n_abs + nm + k]))
+
+
+def _seed_window(model: TorsionModel, mode: int) -> float:
+    """Poles that can matter to the studied mode's band lie below this [rad/s]: the band ends
+    below the next torsional mode (or 2 omega_k for the highest), the frequency parameter
+    cannot move the mode past its neighbours (:func:`check_values`), and the peak finder
+    only follows poles within 1.25 times the band's top (:func:`band_peaks`); 1.5 times the
+    next mode's frequency bounds all of that."""
+    m = model
+    k = m.mode_position(mode)
+    above = [
+        m.omega[i] for i in range(m.n_modes) if m.mode_numbers[i] > 0 and m.omega[i] > m.omega[k]
+    ]
+    top = min(above) if above else 2.0 * m.omega[k]
+    return 1.5 * float(top)
 
 
 def ring_study(
