@@ -18,7 +18,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from dvatool.model.batch_receptance import ReceptanceKernel, receptance
+from dvatool.model.batch_receptance import ReceptanceKernel
 from dvatool.model.complexmath import reciprocal
 from dvatool.model.design_batch import (
     VECTOR_FIELDS,
@@ -31,8 +31,8 @@ from dvatool.model.poles import (
     coupled_poles,
     exact_poles,
     host_poles,
-    poles_near_band,
     pole_jacobian,
+    poles_near_band,
     positive_frequency_poles,
     reduced_coupled_poles,
     ring_poles,
