@@ -7,15 +7,19 @@ import sys
 from collections.abc import Callable
 from enum import StrEnum
 from pathlib import Path
-from typing import Annotated, Any, NoReturn
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 
 import typer
 from rich.console import Console
 
-from dvatool.config import Config, load_config
-from dvatool.io.files import write_outputs
-from dvatool.io.problems import ConfigError
-from dvatool.io.render import OutputFormat, emit
+from dvatool.io.render import OutputFormat
+
+if TYPE_CHECKING:
+    from dvatool.config import Config
+
+# Only the standard library, typer, rich and dvatool.io.render at import time: ``dvatool
+# --help`` and ``--version`` load neither pydantic nor numpy nor the config models; each
+# command imports what it needs when it runs.
 
 EXIT_CRITERIA = 1
 EXIT_INPUT = 2
@@ -77,6 +81,9 @@ def _escape(text: str) -> str:
 
 
 def load_or_exit(path: Path) -> Config:
+    from dvatool.config import load_config
+    from dvatool.io.problems import ConfigError
+
     try:
         return load_config(path)
     except ConfigError as exc:
@@ -91,6 +98,8 @@ def guarded(func: Callable[[], Any], file: str) -> Any:
     """
     import numpy as np
 
+    from dvatool.io.problems import ConfigError
+
     try:
         with np.errstate(over="raise", divide="raise", invalid="raise"):
             return func()
@@ -103,11 +112,15 @@ def guarded(func: Callable[[], Any], file: str) -> Any:
 
 
 def output(result: Any, fmt: OutputFormat) -> None:
+    from dvatool.io.render import emit
+
     emit(result, fmt, stdout_console(), sys.stdout.write)
 
 
 def write_files(out: Path, files: dict[str, bytes]) -> list[Path]:
     """``--out DIR``: write a feature's ``outputs`` (each file atomically) and say so."""
+    from dvatool.io.files import write_outputs
+
     written = write_outputs(out, files)
     info("wrote " + ", ".join(str(p) for p in written))
     return written

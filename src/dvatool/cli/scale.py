@@ -9,8 +9,6 @@ from typing import Annotated
 import typer
 
 from dvatool.cli.common import fail_input, info, output
-from dvatool.io.files import atomic_write_text
-from dvatool.io.problems import ConfigError
 from dvatool.io.render import OutputFormat
 
 
@@ -84,6 +82,8 @@ def scale(
             fail_input([f"{out}: is a folder; --out names the scaled file"])
         if out.exists() and not force:
             fail_input([f"{out}: exists; use --force to overwrite it"])
+    from dvatool.io.files import atomic_write_text
+    from dvatool.io.problems import ConfigError
     from dvatool.scaling.scale import scaled_text
 
     try:

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import typer
 
 from dvatool.cli.common import EXIT_CRITERIA, _escape, info, stderr, warn
-from dvatool.config import Config
+
+if TYPE_CHECKING:
+    from dvatool.config import Config
 
 
 def check_criteria(config: Config, figures: Mapping[str, float], file: str) -> None:
