@@ -59,11 +59,12 @@ def test_pole_derivatives_match_central_differences(big):
     seeds = study.seeds
     x0 = seeds.vector
     na, nm = study.system.n_absorbers, study.system.n_modes
-    columns = (
-        list(range(3 * na))
-        + [4 * na + k for k in range(1, 4)]
-        + [4 * na + nm + k for k in range(1, 4)]
-    )
+    # the columns a study of mode 1 varies (A1's J, k, c; omega_1, zeta_1), and on the small
+    # model every absorber's and a few other modes' too (each column costs two full
+    # eigenproblems: 404 x 404 at 200 modes)
+    columns = [0, na, 2 * na, 4 * na + 1, 4 * na + nm + 1]
+    if nm <= 10:
+        columns += list(range(3 * na)) + [4 * na + 2, 4 * na + 3, 4 * na + nm + 2]
     for j in columns:
         h = 1e-6 * abs(x0[j])
         xp, xm = x0.copy(), x0.copy()
