@@ -207,6 +207,21 @@ def _normalise_shapes(vectors: np.ndarray, station_nodes: np.ndarray) -> np.ndar
     return out
 
 
+def generalised_eigh(stiffness: np.ndarray, mass: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``K v = lambda M v`` for symmetric K and symmetric positive definite M, by Cholesky
+    reduction: ``M = L L^T``, ``A = L^-1 K L^-T`` (symmetric), ``A y = lambda y``,
+    ``v = L^-T y`` - what LAPACK's ``sygvd`` behind ``scipy.linalg.eigh(K, M)`` does, with
+    numpy alone (scipy.linalg costs more to import than the whole eigenproblem of a shaft
+    line). Eigenvalues ascending, eigenvectors M-orthonormal (``V^T M V = I``).
+    """
+    chol = np.linalg.cholesky(mass)
+    left = np.linalg.solve(chol, stiffness)  # L^-1 K
+    reduced = np.linalg.solve(chol, left.T)  # L^-1 (L^-1 K)^T = L^-1 K L^-T (K symmetric)
+    reduced = 0.5 * (reduced + reduced.T)
+    eigvals, y = np.linalg.eigh(reduced)
+    return eigvals, np.linalg.solve(chol.T, y)
+
+
 def shaft_line_model(
     station_names: Sequence[str],
     station_inertias: Sequence[float],
@@ -216,7 +231,7 @@ def shaft_line_model(
     damping_ratio: float = 0.005,
     damping_ratios: Sequence[float] = (),
 ) -> TorsionModel:
-    """Modes of a free-free shaft line from ``K phi = omega^2 M phi`` (``scipy.linalg.eigh``).
+    """Modes of a free-free shaft line from ``K phi = omega^2 M phi`` (:func:`generalised_eigh`).
 
     Every finite-element mode is kept, so the modal sum reproduces the FE receptance exactly
     at the stations. Modal damping: ``damping_ratios[i]`` for torsional mode i+1, ``damping_ratio``
@@ -230,10 +245,8 @@ def shaft_line_model(
     damping_ratio : modal damping ratio of every torsional mode. [-]
     damping_ratios : per-torsional-mode damping ratios, overriding ``damping_ratio``. [-]
     """
-    from scipy.linalg import eigh
-
     stiffness, mass, station_nodes = assemble_shaft_line(station_names, station_inertias, shafts)
-    eigvals, vectors = eigh(stiffness, mass)
+    eigvals, vectors = generalised_eigh(stiffness, mass)
     # a connected free-free line has exactly one rigid-body mode, the lowest; its computed
     # eigenvalue is round-off (the config layer rejects disconnected lines)
     rigid = np.zeros(eigvals.size, dtype=bool)
