@@ -1,9 +1,19 @@
-"""Benchmark: receptance with two absorbers at 2,000 frequencies on a 50-DOF shaft line.
+"""Benchmark: receptance with two absorbers at 2,000 frequencies on 50- and 200-DOF shaft lines.
 
-dvatool's modal sum + Woodbury coupling (vectorised over frequency) against a plain
-per-frequency ``numpy.linalg.solve`` of the assembled physical system (50 FE nodes + 2 absorber
-DOFs), in the same run; prints both times, the ratio and the largest relative difference.
-Also the wall time of ``dvatool --help`` and of ``dvatool design ... --format json``.
+In the same run, BLAS pinned to one thread:
+
+- dvatool: ``rolling_receptance_with`` (modal sum as two real matrix products + Woodbury in
+  closed form for the two absorbers, :mod:`dvatool.model.receptance`);
+- a per-frequency ``numpy.linalg.solve`` of the assembled physical system (FE nodes + 2
+  absorber DOFs);
+- OpenTorsion's ``Assembly.ss_response`` (when ``opentorsion`` is installed: ``pip install
+  opentorsion``): the same shaft line built from OpenTorsion shaft elements (each element's
+  stiffness and consistent mass from dvatool's FE matrices) and station discs, the absorbers as
+  extra discs joined to their station by a spring-dashpot shaft element, the host's modal
+  damping matrix added to the element damping.
+
+Prints each time (best of N), both ratios and the largest relative difference of each baseline
+from dvatool.
 
     python benchmarks/bench_receptance.py
 """
@@ -15,21 +25,20 @@ import os
 for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[var] = "1"  # pin BLAS threads before numpy loads
 
-import shutil  # noqa: E402
-import subprocess  # noqa: E402
-import sys  # noqa: E402
 import time  # noqa: E402
-from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
 from dvatool.design.absorber import Absorber, equal_peak_design, rolling_receptance_with  # noqa: E402
 from dvatool.model.wheelset import TWO_PI, Shaft, shaft_line_model  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
+try:  # noqa: SIM105
+    import opentorsion as ot  # noqa: E402
+except ImportError:  # pragma: no cover - optional baseline
+    ot = None
 
 
-def best_of(func, repeat: int = 5) -> float:
+def best_of(func, repeat: int) -> float:
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -38,17 +47,14 @@ def best_of(func, repeat: int = 5) -> float:
     return min(times)
 
 
-def main() -> None:
-    # 4 stations, 3 shafts: 4 + 3 x (16 - 1) = 49 nodes... use 17, 16, 16 elements -> 50 nodes
+def line(elements: tuple[int, int, int]):
     stations = ["wheel_left", "disc_left", "disc_right", "wheel_right"]
-    inertia = [29.0, 5.6, 5.6, 29.0]
     shafts = [
-        Shaft("wheel_left", "disc_left", 0.4, 0.14, 8.1e10, 7850.0, elements=17),
-        Shaft("disc_left", "disc_right", 0.7, 0.14, 8.1e10, 7850.0, elements=16),
-        Shaft("disc_right", "wheel_right", 0.4, 0.14, 8.1e10, 7850.0, elements=16),
+        Shaft("wheel_left", "disc_left", 0.4, 0.14, 8.1e10, 7850.0, elements=elements[0]),
+        Shaft("disc_left", "disc_right", 0.7, 0.14, 8.1e10, 7850.0, elements=elements[1]),
+        Shaft("disc_right", "wheel_right", 0.4, 0.14, 8.1e10, 7850.0, elements=elements[2]),
     ]
-    model = shaft_line_model(stations, inertia, shafts, rolling_radius=0.46)
-    n_dof = model.fe_matrices["stiffness"].shape[0]
+    model = shaft_line_model(stations, [29.0, 5.6, 5.6, 29.0], shafts, rolling_radius=0.46)
     absorbers = []
     for name, mode, station, lam in (("A1", 1, "wheel_left", 0.036), ("A2", 2, "disc_left", 0.027)):
         m = model.effective_inertia(mode, station)
@@ -58,60 +64,109 @@ def main() -> None:
                 name, mode, station, "den-hartog", float(j), float(k), float(c), effective_inertia=m
             )
         )
-    omega = TWO_PI * np.geomspace(10.0, 2000.0, 2000)
+    return model, absorbers
 
-    # plain baseline: assemble K, M, C (+2 absorber DOFs) and solve at every frequency
+
+def host_damping(model) -> np.ndarray:
+    """The modal damping of the host as a physical matrix, M Phi diag(2 zeta w / mu) Phi^T M."""
     fe = model.fe_matrices
     phi, mu = fe["shapes"], model.modal_inertias
-    c_host = fe["mass"] @ phi @ np.diag(2 * model.damping_ratios * model.omega / mu) @ phi.T
-    c_host = c_host @ fe["mass"]
+    c = fe["mass"] @ phi @ np.diag(2 * model.damping_ratios * model.omega / mu) @ phi.T
+    return c @ fe["mass"]
+
+
+def assembled(model, absorbers):
+    fe = model.fe_matrices
+    n_dof = fe["stiffness"].shape[0]
     n = n_dof + len(absorbers)
-    K = np.zeros((n, n))
-    M = np.zeros((n, n))
-    C = np.zeros((n, n))
-    K[:n_dof, :n_dof], M[:n_dof, :n_dof], C[:n_dof, :n_dof] = fe["stiffness"], fe["mass"], c_host
+    k, m, c = (np.zeros((n, n)) for _ in range(3))
+    k[:n_dof, :n_dof], m[:n_dof, :n_dof], c[:n_dof, :n_dof] = (
+        fe["stiffness"],
+        fe["mass"],
+        host_damping(model),
+    )
     for i, a in enumerate(absorbers):
         e = np.zeros(n)
         e[model.station_index(a.station)], e[n_dof + i] = 1.0, -1.0
-        K += a.stiffness * np.outer(e, e)
-        C += a.damping * np.outer(e, e)
-        M[n_dof + i, n_dof + i] = a.inertia
-    force = np.zeros(n)
-    force[0] = 1.0
+        k += a.stiffness * np.outer(e, e)
+        c += a.damping * np.outer(e, e)
+        m[n_dof + i, n_dof + i] = a.inertia
+    return k, m, c
 
-    def baseline() -> np.ndarray:
-        return (
-            np.array([np.linalg.solve(K - w**2 * M + 1j * w * C, force)[0] for w in omega])
-            * model.rolling_radius**2
+
+def opentorsion_assembly(model, absorbers):
+    """OpenTorsion elements for dvatool's FE line (+ absorbers as discs on spring-dashpots)."""
+    fe = model.fe_matrices
+    kk, mm = fe["stiffness"], fe["mass"]
+    n_dof = kk.shape[0]
+    shafts, lumped = [], np.diag(mm).copy()
+    for i in range(n_dof):
+        for j in range(i + 1, n_dof):
+            if kk[i, j] != 0.0:
+                shafts.append(ot.Shaft(i, j, k=-kk[i, j], I=mm[i, j]))
+                lumped[i] -= 2 * mm[i, j]
+                lumped[j] -= 2 * mm[i, j]
+    disks = [ot.Disk(i, float(lumped[i])) for i in range(n_dof) if lumped[i] > 1e-12 * mm.max()]
+    for i, a in enumerate(absorbers):
+        node = n_dof + i
+        shafts.append(
+            ot.Shaft(model.station_index(a.station), node, k=a.stiffness, I=0.0, c=a.damping)
         )
+        disks.append(ot.Disk(node, a.inertia))
+    assembly = ot.Assembly(shafts, disk_elements=disks)
+    c = assembly.C.copy()
+    c[:n_dof, :n_dof] += host_damping(model)
+    return assembly, c
+
+
+def run(elements, omega, repeat_slow: int) -> None:
+    model, absorbers = line(elements)
+    n_dof = model.fe_matrices["stiffness"].shape[0]
+    r2 = model.rolling_radius**2
+    k, m, c = assembled(model, absorbers)
+    force = np.zeros(k.shape[0])
+    force[model.station_index("wheel_left")] = 1.0
 
     def ours() -> np.ndarray:
         return rolling_receptance_with(model, omega, "wheel_left", absorbers)
 
-    ref, fast = baseline(), ours()
-    err = float(np.max(np.abs(fast - ref) / np.abs(ref)))
-    t_base, t_ours = best_of(baseline, 3), best_of(ours, 10)
-    print(f"shaft line: {n_dof} FE DOFs + {len(absorbers)} absorbers, {omega.size} frequencies")
-    print(f"  numpy.linalg.solve per frequency : {t_base * 1e3:9.2f} ms")
-    print(f"  dvatool modal sum + Woodbury     : {t_ours * 1e3:9.2f} ms")
-    print(f"  speed-up                         : {t_base / t_ours:9.1f} x")
-    print(f"  max relative difference          : {err:9.2e}")
+    def per_frequency() -> np.ndarray:
+        return r2 * np.array([np.linalg.solve(k - w**2 * m + 1j * w * c, force)[0] for w in omega])
 
-    exe = shutil.which("dvatool") or str(Path(sys.executable).parent / "dvatool")
-    for args in (
-        ["--help"],
-        ["design", str(ROOT / "configs/ltn_inrets_bench.toml"), "--format", "json"],
-    ):
-        t = best_of(lambda a=args: subprocess.run([exe, *a], capture_output=True, check=True), 3)
-        label = "dvatool --help" if len(args) == 1 else "dvatool design bench --format json"
-        print(f"  wall time {label:<34}: {t:.3f} s")
-    t_import = best_of(
-        lambda: subprocess.run(
-            [sys.executable, "-c", "import numpy"], capture_output=True, check=True
-        ),
-        3,
+    fast = ours()
+    t_ours = best_of(ours, 30)
+    t_solve = best_of(per_frequency, repeat_slow)
+    err_solve = float(np.max(np.abs(per_frequency() - fast) / np.abs(fast)))
+    print(f"shaft line: {n_dof} FE DOFs + {len(absorbers)} absorbers, {omega.size} frequencies")
+    print(f"  dvatool rolling_receptance_with  : {t_ours * 1e3:9.2f} ms")
+    print(
+        f"  numpy.linalg.solve per frequency : {t_solve * 1e3:9.2f} ms  ({t_solve / t_ours:7.1f} x dvatool)  max rel. diff {err_solve:.1e}"
     )
-    print(f"  (python -c 'import numpy' alone: {t_import:.3f} s)")
+    if ot is None:
+        print("  OpenTorsion                      : not installed (pip install opentorsion)")
+        return
+    assembly, c_ot = opentorsion_assembly(model, absorbers)
+    assert np.allclose(assembly.M, m, rtol=1e-12, atol=1e-12 * m.max())
+    assert np.allclose(assembly.K, k, rtol=1e-12, atol=1e-12 * k.max())
+    excitation = np.zeros((k.shape[0], omega.size), dtype=complex)
+    excitation[model.station_index("wheel_left"), :] = 1.0
+
+    def opentorsion() -> np.ndarray:
+        q, _ = assembly.ss_response(excitation, omega, C=c_ot)
+        return r2 * q[model.station_index("wheel_left")]
+
+    t_ot = best_of(opentorsion, repeat_slow)
+    err_ot = float(np.max(np.abs(opentorsion() - fast) / np.abs(fast)))
+    print(
+        f"  OpenTorsion ss_response          : {t_ot * 1e3:9.2f} ms  ({t_ot / t_ours:7.1f} x dvatool)  max rel. diff {err_ot:.1e}"
+    )
+
+
+def main() -> None:
+    omega = TWO_PI * np.geomspace(10.0, 2000.0, 2000)
+    print(f"load average {os.getloadavg()[0]:.2f}; BLAS threads pinned to 1; best of N")
+    run((17, 16, 16), omega, 5)  # 4 stations + 46 interior nodes = 50 DOFs
+    run((67, 66, 66), omega, 3)  # 200 DOFs
 
 
 if __name__ == "__main__":

@@ -135,6 +135,7 @@ def pole_seeds(
         p0 = p0[np.isfinite(p0)]
     else:
         p0 = reduced_coupled_poles(system, nominal, upto)[0]
+        p0 = p0[np.isfinite(p0)]
     x0 = design_vector(nominal)[0]
     q = x0.size
     jac = pole_jacobian(system, nominal, p0)

@@ -213,30 +213,34 @@ def ring_poles(
 
 
 def reduced_coupled_poles(system: PeakSystem, batch: DesignBatch, upto: float) -> np.ndarray:
-    """Poles below ``upto`` [rad/s] of one design from an eigenproblem of reduced size.
+    """Every design's poles below ``upto`` [rad/s] from an eigenproblem of reduced size.
 
-    Host modes with omega_k > 3 upto are left out of the companion matrix and replaced by
-    their static residual at the absorber stations, ``G = sum phi_D phi_D^T / (mu_k
-    omega_k^2)`` (at most n_abs pseudo-modes at the lowest left-out frequency omega_r with
-    that static compliance: exact at omega = 0, off by about (omega / omega_r)^2 <= 1/9 of the
-    residual, itself a small part of the coupling), every absorber is kept. The eigenvalues
-    are only starting points: :func:`track_poles` on the FULL receptance (every mode)
-    converges them to the exact poles (Newton's step below 1e-10 of the half-bandwidth);
-    where that is not conclusive the full eigenproblem is solved instead. The cost is that of
-    the modes near the band, not of the model. Returns the positive-frequency poles that can
-    reach below ``upto`` within three half-bandwidths (Re p - 3 |Im p| <= upto) and lie
-    below 2 upto, (1, m). [rad/s]
+    Host modes with omega_k > 3 upto (in every design, and the same in every design) are left
+    out of the companion matrix and replaced by their static residual at the absorber
+    stations, ``G = sum phi_D phi_D^T / (mu_k omega_k^2)`` (at most n_abs pseudo-modes at the
+    lowest left-out frequency omega_r with that static compliance: exact at omega = 0, off by
+    about (omega / omega_r)^2 <= 1/9 of the residual, itself a small part of the coupling);
+    every absorber is kept. The eigenvalues are only starting points: :func:`track_poles` on
+    the FULL receptance (every mode) converges them to the exact poles (Newton's step below
+    1e-10 of the half-bandwidth); for designs where that is not conclusive the full
+    eigenproblem is solved instead. The cost is that of the modes near the band, not of the
+    model.
+
+    Returns
+    -------
+    ndarray (n, m) complex, NaN-padded: the positive-frequency poles that can reach below
+    ``upto`` within three half-bandwidths (Re p - 3 |Im p| <= upto) and lie below 2 upto.
+    [rad/s]
     """
-    if len(batch) != 1:
-        raise ValueError("reduced_coupled_poles takes a one-design batch")
+    n = len(batch)
     scale = float(np.max(batch.natural_omega)) if batch.natural_omega.size else 1.0
-    keep = np.flatnonzero(batch.natural_omega[0] <= 3.0 * upto)
-    if keep.size == system.n_modes:
-        p = positive_frequency_poles(coupled_poles(system, batch), scale)[0]
-        p = p[np.isfinite(p) & (p.real - 3.0 * np.abs(p.imag) <= upto) & (p.real <= 2 * upto)]
-        return p[None, :]
+    wk = batch.natural_omega
+    keep = np.flatnonzero(np.any(wk <= 3.0 * upto, axis=0))
     far = np.setdiff1d(np.arange(system.n_modes), keep)
-    wf = batch.natural_omega[0, far]
+    shared = far.size and np.all(wk[:, far] == wk[:1, far])
+    if keep.size == system.n_modes or not shared:
+        return _window(positive_frequency_poles(coupled_poles(system, batch), scale), upto)
+    wf = wk[0, far]
     phi_d = system.shapes[far, 1:]
     residual = (phi_d.T / (system.modal_inertias[far] * wf**2)) @ phi_d  # G (n_abs, n_abs)
     lam, vec = np.linalg.eigh(residual)
@@ -247,24 +251,57 @@ def reduced_coupled_poles(system: PeakSystem, batch: DesignBatch, upto: float) -
     shapes = np.vstack([system.shapes[keep], pseudo])
     inertias = np.concatenate([system.modal_inertias[keep], 1.0 / (lam[big] * w_r**2)])
     small = replace(system, shapes=shapes, modal_inertias=inertias)
-    ones = np.ones((1, pseudo.shape[0]))
+    ones = np.ones((n, pseudo.shape[0]))
     sub = replace(
         batch,
-        natural_omega=np.hstack([batch.natural_omega[:, keep], w_r * ones]),
+        natural_omega=np.hstack([wk[:, keep], w_r * ones]),
         damping_ratio=np.hstack([batch.damping_ratio[:, keep], 0.0 * ones]),
     )
-    p = positive_frequency_poles(coupled_poles(small, sub), scale)[0]
     # a pole above 2 upto has its maximum of |R| far above the band whatever its damping
     # (the pseudo-modes' own heavily damped poles are among them)
-    p = p[np.isfinite(p) & (p.real - 3.0 * np.abs(p.imag) <= 1.2 * upto) & (p.real <= 2 * upto)]
-    exact, ok = track_poles(system, batch, p[None, :], iterations=40, tol=1e-10)
+    start = _window(positive_frequency_poles(coupled_poles(small, sub), scale), 1.2 * upto)
+    exact = np.full(start.shape, np.nan + 0j)
+    ok = np.ones(n, dtype=bool)
+    kernel = ReceptanceKernel(system, batch)
+    for j in range(start.shape[1]):
+        idx = np.flatnonzero(np.isfinite(start[:, j]))
+        if idx.size == 0:
+            continue
+        moved, fine = track_poles(
+            system,
+            batch.rows(idx),
+            start[idx, j : j + 1],
+            iterations=40,
+            tol=1e-10,
+            kernel=kernel.take(idx),
+        )
+        with np.errstate(invalid="ignore"):
+            fine &= np.abs(moved[:, 0] - start[idx, j]) <= 0.1 * np.abs(start[idx, j])
+        exact[idx, j] = moved[:, 0]
+        ok[idx[~fine]] = False
     with np.errstate(invalid="ignore"):
-        ok &= np.all(np.abs(exact - p) <= 0.1 * np.abs(p))
-    if not ok[0]:
-        p = positive_frequency_poles(coupled_poles(system, batch), scale)[0]
-        exact = p[None, np.isfinite(p)]
-    within = (exact[0].real - 3.0 * np.abs(exact[0].imag) <= upto) & (exact[0].real <= 2 * upto)
-    return exact[:, within]
+        for i in range(exact.shape[1]):  # two starts converged to one pole: one is missed
+            for j in range(i + 1, exact.shape[1]):
+                gap = np.abs(exact[:, i] - exact[:, j])
+                width = np.minimum(np.abs(exact[:, i].imag), np.abs(exact[:, j].imag))
+                ok &= ~(gap <= 0.1 * width + 1e-9 * np.abs(exact[:, i]))
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        full = positive_frequency_poles(coupled_poles(system, batch.rows(bad)), scale)
+        width = max(exact.shape[1], full.shape[1])
+        merged = np.full((n, width), np.nan + 0j)
+        merged[:, : exact.shape[1]] = exact
+        merged[bad] = np.nan
+        merged[bad, : full.shape[1]] = full
+        exact = merged
+    return _window(exact, upto)
+
+
+def _window(poles: np.ndarray, upto: float) -> np.ndarray:
+    """The poles with Re p - 3 |Im p| <= upto and Re p <= 2 upto, compacted per row."""
+    with np.errstate(invalid="ignore"):
+        inside = (poles.real - 3.0 * np.abs(poles.imag) <= upto) & (poles.real <= 2.0 * upto)
+    return positive_frequency_poles(np.where(inside, poles, np.nan), 1.0)
 
 
 def pole_jacobian(system: PeakSystem, nominal: DesignBatch, poles: np.ndarray) -> np.ndarray:
@@ -349,17 +386,6 @@ def pole_jacobian(system: PeakSystem, nominal: DesignBatch, poles: np.ndarray) -
 
 def exact_poles(system: PeakSystem, batch: DesignBatch, upto: float) -> np.ndarray:
     """Every design's own poles that can reach below ``upto`` [rad/s] (positive frequency,
-    NaN-padded (n, m)): :func:`coupled_poles` on the whole batch when every mode lies below
-    3 upto, otherwise design by design from :func:`reduced_coupled_poles` (exact poles of the
-    full model at the cost of the modes near the band)."""
-    scale = float(np.max(batch.natural_omega)) if batch.natural_omega.size else 1.0
-    if np.all(batch.natural_omega <= 3.0 * upto):
-        return positive_frequency_poles(coupled_poles(system, batch), scale)
-    rows = [
-        reduced_coupled_poles(system, batch.rows(slice(i, i + 1)), upto)[0]
-        for i in range(len(batch))
-    ]
-    out = np.full((len(batch), max(max((r.size for r in rows), default=0), 1)), np.nan + 0j)
-    for i, r in enumerate(rows):
-        out[i, : r.size] = r
-    return out
+    NaN-padded (n, m)): :func:`reduced_coupled_poles` (exact poles of the full model at the
+    cost of the modes near the band)."""
+    return reduced_coupled_poles(system, batch, upto)
