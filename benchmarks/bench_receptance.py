@@ -32,8 +32,8 @@ import numpy as np  # noqa: E402
 from dvatool.design.absorber import Absorber, equal_peak_design, rolling_receptance_with  # noqa: E402
 from dvatool.model.wheelset import TWO_PI, Shaft, shaft_line_model  # noqa: E402
 
-try:  # noqa: SIM105
-    import opentorsion as ot  # noqa: E402
+try:
+    import opentorsion as ot
 except ImportError:  # pragma: no cover - optional baseline
     ot = None
 
@@ -140,7 +140,8 @@ def run(elements, omega, repeat_slow: int) -> None:
     print(f"shaft line: {n_dof} FE DOFs + {len(absorbers)} absorbers, {omega.size} frequencies")
     print(f"  dvatool rolling_receptance_with  : {t_ours * 1e3:9.2f} ms")
     print(
-        f"  numpy.linalg.solve per frequency : {t_solve * 1e3:9.2f} ms  ({t_solve / t_ours:7.1f} x dvatool)  max rel. diff {err_solve:.1e}"
+        f"  numpy.linalg.solve per frequency : {t_solve * 1e3:9.2f} ms  "
+        f"({t_solve / t_ours:7.1f} x dvatool)  max rel. diff {err_solve:.1e}"
     )
     if ot is None:
         print("  OpenTorsion                      : not installed (pip install opentorsion)")
@@ -158,7 +159,8 @@ def run(elements, omega, repeat_slow: int) -> None:
     t_ot = best_of(opentorsion, repeat_slow)
     err_ot = float(np.max(np.abs(opentorsion() - fast) / np.abs(fast)))
     print(
-        f"  OpenTorsion ss_response          : {t_ot * 1e3:9.2f} ms  ({t_ot / t_ours:7.1f} x dvatool)  max rel. diff {err_ot:.1e}"
+        f"  OpenTorsion ss_response          : {t_ot * 1e3:9.2f} ms  "
+        f"({t_ot / t_ours:7.1f} x dvatool)  max rel. diff {err_ot:.1e}"
     )
 
 

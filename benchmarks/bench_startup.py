@@ -1,0 +1,160 @@
+"""Benchmark: each command's wall time against the import floor of its dependencies.
+
+Every command runs in a fresh process, ``--runs`` times (default 9), interleaved with the
+floors so that a change in the machine's load hits both alike; the median is reported with
+its ratio to the floor:
+
+- floor of the commands that compute: ``python -c "import numpy, pydantic, typer, rich"``;
+- floor of ``--help`` / ``--version``: ``python -c "import typer, rich"`` (they must import
+  neither pydantic nor numpy nor the config models; checked here too);
+- ``dvatool modes`` of the shaft-line metro wheelset (no scipy: checked);
+- ``dvatool design configs/ltn_inrets_bench.toml --format json`` (target: within 1.3x);
+- ``dvatool sensitivity configs/ltn_inrets_bench.toml -p inertia --format json``;
+- the simulate kernel's warm start-up (import + first call of the cached numba kernel on a
+  tiny problem) against numba's own floor (``import numba`` + first call of a trivial cached
+  function), wall time and peak memory over a bare ``python -c pass``.
+
+    python benchmarks/bench_startup.py [--runs 9]
+"""
+
+from __future__ import annotations
+
+import os
+
+for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[var] = "1"
+
+import argparse  # noqa: E402
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+PY = sys.executable
+DVATOOL = [str(Path(PY).parent / "dvatool")]  # the installed command
+RSS = (
+    "import resource, sys; "
+    "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)"
+)
+
+KERNEL = """
+import numpy as np
+from dvatool.simulate.integrate import KernelParams
+from dvatool.simulate.kernel import run_steps
+nz, nc = 8, 2
+v = np.zeros(nc)
+p = KernelParams(np.zeros((nc, nz)), v, v + 1, 5.0, v + 1, v, 0.0, 0.01, v, v + 1,
+                 np.zeros((nc, 3, 5)), np.zeros((nc, 3, 5)), v, v, v + 1)
+run_steps(np.zeros(nz), np.zeros(11), 1, np.zeros((11, nz)), np.eye(nz), np.zeros((nz, nc)),
+          np.zeros((nz, nc)), p)
+"""
+NUMBA_FLOOR = """
+import numba, numpy as np
+@numba.njit(cache=True)
+def f(x):
+    return x.sum()
+f(np.zeros(3))
+"""
+
+
+def once(cmd: list[str]) -> tuple[float, float]:
+    t0 = time.perf_counter()
+    out = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    wall = time.perf_counter() - t0
+    if out.returncode not in (0, 1):
+        raise RuntimeError(f"{' '.join(cmd)}: exit {out.returncode}\n{out.stderr}")
+    lines = out.stderr.strip().splitlines()
+    rss = float(lines[-1]) / 1024 if lines and lines[-1].isdigit() else float("nan")
+    return wall, rss
+
+
+def imported(args: list[str], modules: tuple[str, ...]) -> list[str]:
+    code = (
+        "import sys; from dvatool.cli import app; sys.argv = ['dvatool', *sys.argv[1:]]\n"
+        "try:\n    app()\nexcept SystemExit:\n    pass\n"
+        f"print(','.join(m for m in {modules!r} if m in sys.modules), file=sys.stderr)"
+    )
+    out = subprocess.run([PY, "-c", code, *args], capture_output=True, text=True, check=False)
+    last = out.stderr.strip().splitlines()[-1] if out.stderr.strip() else ""
+    return [m for m in last.split(",") if m]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--runs", type=int, default=9)
+    runs = parser.parse_args().runs
+    bench = str(ROOT / "configs/ltn_inrets_bench.toml")
+    metro = str(ROOT / "configs/metro_wheelset.toml")
+    cases = {
+        "floor: import numpy, pydantic, typer, rich": [
+            PY,
+            "-c",
+            "import numpy, pydantic, typer, rich",
+        ],
+        "floor: import typer, rich": [PY, "-c", "import typer, rich"],
+        "dvatool --help": [*DVATOOL, "--help"],
+        "dvatool --version": [*DVATOOL, "--version"],
+        "dvatool modes metro (shaft line)": [*DVATOOL, "modes", metro, "-f", "json"],
+        "dvatool design bench --format json": [*DVATOOL, "design", bench, "-f", "json"],
+        "dvatool sensitivity bench -p inertia": [
+            *DVATOOL,
+            "sensitivity",
+            bench,
+            "-p",
+            "inertia",
+            "-f",
+            "json",
+        ],
+    }
+    with tempfile.TemporaryDirectory() as cache:
+        env_cache = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        kernel = [PY, "-c", KERNEL + "\n" + RSS]
+        floor = [PY, "-c", NUMBA_FLOOR + "\n" + RSS]
+        bare = [PY, "-c", RSS]
+        t0 = time.perf_counter()
+        subprocess.run(kernel, env=env_cache, capture_output=True, check=True)  # compiles
+        cold = time.perf_counter() - t0
+        times: dict[str, list[float]] = {k: [] for k in cases}
+        sim: dict[str, list[tuple[float, float]]] = {"kernel": [], "numba": [], "bare": []}
+        os.environ["NUMBA_CACHE_DIR"] = cache
+        for _ in range(runs):
+            for name, cmd in cases.items():
+                times[name].append(once(cmd)[0])
+            sim["kernel"].append(once(kernel))
+            sim["numba"].append(once(floor))
+            sim["bare"].append(once(bare))
+    med = {k: statistics.median(v) for k, v in times.items()}
+    heavy = med["floor: import numpy, pydantic, typer, rich"]
+    light = med["floor: import typer, rich"]
+    print(f"load average {os.getloadavg()[0]:.2f}; median of {runs} runs, interleaved")
+    for name, t in med.items():
+        ref = (
+            light
+            if name in ("dvatool --help", "dvatool --version", "floor: import typer, rich")
+            else heavy
+        )
+        ratio = "" if name.startswith("floor") else f"  ({t / ref:4.2f} x its floor)"
+        print(f"  {name:<44}: {t:6.3f} s{ratio}")
+    print(
+        "  --help imports:",
+        imported(["--help"], ("numpy", "pydantic", "dvatool.config"))
+        or "none of numpy, pydantic, dvatool.config",
+    )
+    print("  modes imports scipy:", bool(imported(["modes", metro, "-f", "json"], ("scipy",))))
+    k_t = statistics.median(t for t, _ in sim["kernel"])
+    n_t = statistics.median(t for t, _ in sim["numba"])
+    b_t = statistics.median(t for t, _ in sim["bare"])
+    k_m = statistics.median(m for _, m in sim["kernel"])
+    n_m = statistics.median(m for _, m in sim["numba"])
+    b_m = statistics.median(m for _, m in sim["bare"])
+    print("simulate kernel (numba), over a bare python process:")
+    print(f"  first run (compile, empty cache)   : {cold:6.2f} s")
+    print(f"  warm start-up                      : {k_t - b_t:6.3f} s, {k_m - b_m:6.1f} MB")
+    print(f"  numba's floor (trivial cached fn)  : {n_t - b_t:6.3f} s, {n_m - b_m:6.1f} MB")
+
+
+if __name__ == "__main__":
+    main()
