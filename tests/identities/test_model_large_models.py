@@ -175,3 +175,33 @@ def test_monte_carlo_matches_eigenvalues_and_dense_grid(big):
 
         _, grid = find_peak(mag, lo[i], hi[i], min_damping=0.0025)
         assert 20 * np.log10(fast.magnitude[i] / grid) == pytest.approx(0.0, abs=TOL_DB)
+
+
+@pytest.mark.parametrize("n_abs", [0, 1, 2, 3])
+def test_single_design_receptance_equals_the_batched_path(big, n_abs):
+    """rolling_receptance's one-design path (real matrix products, closed-form Woodbury) and
+    its general batched path (einsum + solve) are the same equations: equal to round-off."""
+    from dvatool.model import receptance as rc
+
+    design, _ = big
+    model = design.model
+    w = 2 * np.pi * np.geomspace(10.0, 3000.0, 500)
+    stations = [0, 0, 1][:n_abs]
+    ja, ka, ca, eta = (
+        np.array(v[:n_abs])
+        for v in ([1e-3, 8e-4, 5e-4], [2e3, 5e3, 9e3], [0.5, 0.2, 0.1], [0.0, 0.1, 0.05])
+    )
+    fast = rc.rolling_receptance(model, w, 0, stations, ja, ka, ca, eta)
+    batched = rc.rolling_receptance(
+        model,
+        w,
+        0,
+        stations,
+        ja[None],
+        ka[None],
+        ca[None],
+        eta[None],
+        natural_omega=model.omega[None],
+        damping_ratio=model.damping_ratios[None],
+    )
+    np.testing.assert_allclose(fast, batched[0], rtol=1e-11)

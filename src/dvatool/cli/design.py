@@ -37,16 +37,17 @@ def design(
     """
     from dvatool.cli.verdicts import check_criteria
     from dvatool.criteria import figures_of
-    from dvatool.design.outputs import outputs
     from dvatool.design.report import DesignReport
     from dvatool.design.run import run_design
-    from dvatool.io.files import OutputOptions
 
     config = load_or_exit(file)
     result = guarded(lambda: run_design(config, str(file)), str(file))
     for w in result.warnings:
         warn(f"{file}: {w}")
-    if out is not None:
+    if out is not None:  # the file writers (and matplotlib) only when files are asked for
+        from dvatool.design.outputs import outputs
+        from dvatool.io.files import OutputOptions
+
         write_files(out, outputs(result, OutputOptions(plot_format=plot_format.value)))
     output(DesignReport(result), format)
     check_criteria(config, figures_of("design", result), str(file))
