@@ -210,16 +210,24 @@ def _normalise_shapes(vectors: np.ndarray, station_nodes: np.ndarray) -> np.ndar
 def generalised_eigh(stiffness: np.ndarray, mass: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``K v = lambda M v`` for symmetric K and symmetric positive definite M, by Cholesky
     reduction: ``M = L L^T``, ``A = L^-1 K L^-T`` (symmetric), ``A y = lambda y``,
-    ``v = L^-T y`` - what LAPACK's ``sygvd`` behind ``scipy.linalg.eigh(K, M)`` does, with
+    ``v = L^-T y`` (after a diagonal equilibration of M) - what LAPACK's ``sygvd`` behind
+    ``scipy.linalg.eigh(K, M)`` does, with
     numpy alone (scipy.linalg costs more to import than the whole eigenproblem of a shaft
     line). Eigenvalues ascending, eigenvectors M-orthonormal (``V^T M V = I``).
     """
-    chol = np.linalg.cholesky(mass)
-    left = np.linalg.solve(chol, stiffness)  # L^-1 K
+    # equilibrate first (D = diag(M)^-1/2, D M D has a unit diagonal): the lumped station
+    # inertias and the shaft elements' inertias differ by orders of magnitude, and the scaled
+    # problem's round-off is then below LAPACK's own (receptances at antiresonances, where the
+    # modal sum cancels, are the sensitive figure)
+    d = 1.0 / np.sqrt(np.diag(mass))
+    k_s = stiffness * d[:, None] * d[None, :]
+    m_s = mass * d[:, None] * d[None, :]
+    chol = np.linalg.cholesky(m_s)
+    left = np.linalg.solve(chol, k_s)  # L^-1 K
     reduced = np.linalg.solve(chol, left.T)  # L^-1 (L^-1 K)^T = L^-1 K L^-T (K symmetric)
     reduced = 0.5 * (reduced + reduced.T)
     eigvals, y = np.linalg.eigh(reduced)
-    return eigvals, np.linalg.solve(chol.T, y)
+    return eigvals, d[:, None] * np.linalg.solve(chol.T, y)
 
 
 def shaft_line_model(
