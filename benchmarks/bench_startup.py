@@ -64,7 +64,7 @@ def once(cmd: list[str]) -> tuple[float, float]:
     t0 = time.perf_counter()
     out = subprocess.run(cmd, capture_output=True, text=True, check=False)
     wall = time.perf_counter() - t0
-    if out.returncode not in (0, 1):
+    if out.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)}: exit {out.returncode}\n{out.stderr}")
     lines = out.stderr.strip().splitlines()
     rss = float(lines[-1]) / 1024 if lines and lines[-1].isdigit() else float("nan")
@@ -112,7 +112,10 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as cache:
         env_cache = dict(os.environ, NUMBA_CACHE_DIR=cache)
         kernel = [PY, "-c", KERNEL + "\n" + RSS]
-        floor = [PY, "-c", NUMBA_FLOOR + "\n" + RSS]
+        script = Path(cache) / "numba_floor.py"  # numba caches only functions from files
+        script.write_text(NUMBA_FLOOR + "\n" + RSS + "\n")
+        floor = [PY, str(script)]
+        subprocess.run(floor, env=env_cache, capture_output=True, check=True)  # compiles
         bare = [PY, "-c", RSS]
         t0 = time.perf_counter()
         subprocess.run(kernel, env=env_cache, capture_output=True, check=True)  # compiles
