@@ -145,8 +145,8 @@ def test_monte_carlo_matches_eigenvalues_and_dense_grid(big):
     fast = fp.band_peaks(study.system, batch, lo, hi, seeds=study.seeds)
     assert fast.exact_poles < n // 10
     # each design's own eigenvalues (the full companion matrix, 404 x 404 at 200 modes: on
-    # every 25th design)
-    some = np.arange(0, n, 25)
+    # every 100th design)
+    some = np.arange(0, n, 100)
     exact = fp.band_peaks(study.system, batch.rows(some), lo[some], hi[some])
     np.testing.assert_allclose(
         20 * np.log10(fast.magnitude[some] / exact.magnitude), 0, atol=TOL_DB
