@@ -7,15 +7,19 @@ import sys
 from collections.abc import Callable
 from enum import StrEnum
 from pathlib import Path
-from typing import Annotated, Any, NoReturn
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 
 import typer
 from rich.console import Console
 
-from dvatool.config import Config, load_config
-from dvatool.io.files import write_outputs
-from dvatool.io.problems import ConfigError
-from dvatool.io.render import OutputFormat, emit
+from dvatool.io.render import OutputFormat
+
+if TYPE_CHECKING:
+    from dvatool.config import Config
+
+# Only the standard library, typer, rich and dvatool.io.render at import time: ``dvatool
+# --help`` and ``--version`` load neither pydantic nor numpy nor the config models; each
+# command imports what it needs when it runs.
 
 EXIT_CRITERIA = 1
 EXIT_INPUT = 2
@@ -92,6 +96,8 @@ def load_or_exit(path: Path, *, strict: bool = False, need_model: bool = True) -
     """Read and validate ``path``; bad input exits 2. Implausible values (likely unit slips,
     :mod:`dvatool.plausibility`) are warnings on stderr, errors with ``strict``.
     ``need_model=False``: a config of ``[[measurements]]`` without modes is valid (identify)."""
+    from dvatool.config import load_config
+    from dvatool.io.problems import ConfigError
     from dvatool.plausibility import plausibility_warnings
 
     try:
@@ -113,6 +119,8 @@ def guarded(func: Callable[[], Any], file: str) -> Any:
     leaving NaN or inf in the output; they are reported as a numerical problem of the file.
     """
     import numpy as np
+
+    from dvatool.io.problems import ConfigError
 
     try:
         with np.errstate(over="raise", divide="raise", invalid="raise"):
@@ -151,11 +159,15 @@ def output(result: Any, fmt: OutputFormat, *, config: Config | None = None) -> N
         warnings = plausibility_warnings(config)
         if warnings:
             result = _Warned(result, warnings)
+    from dvatool.io.render import emit
+
     emit(result, fmt, stdout_console(), sys.stdout.write)
 
 
 def write_files(out: Path, files: dict[str, bytes]) -> list[Path]:
     """``--out DIR``: write a feature's ``outputs`` (each file atomically) and say so."""
+    from dvatool.io.files import write_outputs
+
     written = write_outputs(out, files)
     info("wrote " + ", ".join(str(p) for p in written))
     return written

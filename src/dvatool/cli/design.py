@@ -44,22 +44,26 @@ def design(
     """
     from dvatool.cli.verdicts import check_criteria
     from dvatool.criteria import figures_of
-    from dvatool.design.outputs import outputs
     from dvatool.design.report import DesignReport
     from dvatool.design.run import run_design
-    from dvatool.io.files import OutputOptions
-    from dvatool.measurements.attenuation import MeasuredDesignReport
 
     config = load_or_exit(file, strict=strict)
     result = guarded(lambda: run_design(config, str(file)), str(file))
     for w in result.warnings:
         warn(f"{file}: {w}")
     measured = measured_or_exit(config, file)
-    if out is not None:
+    if out is not None:  # the file writers (and matplotlib) only when files are asked for
+        from dvatool.design.outputs import outputs
+        from dvatool.io.files import OutputOptions
+
         options = OutputOptions(plot_format=plot_format.value)
         write_files(out, outputs(result, options, measurements=measured))
-    report = MeasuredDesignReport(DesignReport(result), measured) if measured else None
-    output(report or DesignReport(result), format, config=config)
+    report = DesignReport(result)
+    if measured:
+        from dvatool.measurements.attenuation import MeasuredDesignReport
+
+        report = MeasuredDesignReport(report, measured)
+    output(report, format, config=config)
     check_criteria(config, figures_of("design", result), str(file))
 
 
