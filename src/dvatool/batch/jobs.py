@@ -19,11 +19,14 @@ from dvatool.io.files import OutputOptions
 @dataclass(frozen=True)
 class BatchOptions:
     """Options every analysis sees: write files at all, and whether with plots (in which
-    format)."""
+    format); with ``report`` also each config's ``report.html`` (``command``: the command line
+    it records)."""
 
     write_files: bool = True
     plots: bool = False
     plot_format: str = "png"
+    report: bool = False
+    command: str = ""
 
     def output_options(self) -> OutputOptions:
         """What every feature's ``outputs`` writes for this batch (the same files as --out)."""
@@ -42,6 +45,7 @@ class Job:
     file: str
     document: dict[str, Any] | None = None  # the parsed TOML, read by the submitting process
     errors: tuple[str, ...] = ()  # the file could not be read: an error record, no run
+    text: str | None = None  # the file's text, read with --report (the report echoes it)
     analyses: tuple[str, ...] = ()  # empty: every registered analysis that applies
     timeout: float | None = None  # seconds, per config
     strict: bool = False  # criteria not evaluated count as failed
@@ -90,7 +94,7 @@ def expand_paths(paths: Iterable[str]) -> list[tuple[str, str]]:
 
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9._-]+")
-RESERVED = {"summary.json", "summary.csv"}  # file names of the batch itself in DIR
+RESERVED = {"summary.json", "summary.csv", "index.html"}  # file names of the batch itself
 
 
 def config_ids(paths: list[str]) -> list[str]:
@@ -138,8 +142,10 @@ def make_jobs(paths: Iterable[str], **job_options: Any) -> list[Job]:
     """One job per config found in ``paths`` (see :func:`expand_paths`), files read here."""
     expanded = expand_paths(paths)
     ids = config_ids([p for p, _ in expanded])
+    report = getattr(job_options.get("options"), "report", False)
     jobs = []
     for config_id, (path, problem) in zip(ids, expanded, strict=True):
         document, errors = (None, (f"{path}: {problem}",)) if problem else read_document(path)
-        jobs.append(Job(config_id, path, document, errors, **job_options))
+        text = Path(path).read_text(encoding="utf-8") if report and document else None
+        jobs.append(Job(config_id, path, document, errors, text, **job_options))
     return jobs

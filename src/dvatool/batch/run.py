@@ -32,11 +32,13 @@ from dvatool.batch.summary import BatchResult, Status, clean_staging, publish, r
 
 @dataclass(frozen=True)
 class AnalysisOutput:
-    """What one analysis of one config gives: its figures, warnings and files (name -> bytes)."""
+    """What one analysis of one config gives: its figures, warnings and files (name -> bytes),
+    and its result object (``--report`` builds the report from it instead of a second run)."""
 
     figures: dict[str, float] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
     files: dict[str, bytes] = field(default_factory=dict)
+    result: Any = None
 
 
 @dataclass(frozen=True)
@@ -69,7 +71,7 @@ def _run_design(config: Any, file: str, options: BatchOptions) -> AnalysisOutput
 
     result = run_design(config, file)
     files = outputs(result, options.output_options()) if options.write_files else {}
-    return AnalysisOutput(figures_of("design", result), list(result.warnings), files)
+    return AnalysisOutput(figures_of("design", result), list(result.warnings), files, result)
 
 
 def _ring_applies(config: Any) -> bool:
@@ -86,7 +88,7 @@ def _run_ring(config: Any, file: str, options: BatchOptions) -> AnalysisOutput:
 
     result = run_rings(config, material_library(config, []), file)
     files = outputs(result, options.output_options()) if options.write_files else {}
-    return AnalysisOutput(figures_of("ring", result), list(result.warnings), files)
+    return AnalysisOutput(figures_of("ring", result), list(result.warnings), files, result)
 
 
 def _monte_carlo_applies(config: Any) -> bool:
@@ -128,7 +130,7 @@ def _run_monte_carlo(config: Any, file: str, options: BatchOptions) -> AnalysisO
     except se.SensitivityError as exc:
         raise ConfigError(file, [Problem("sensitivity", str(exc))]) from None
     files = outputs(mc, options.output_options()) if options.write_files else {}
-    return AnalysisOutput(figures_of("monte-carlo", mc), [], files)
+    return AnalysisOutput(figures_of("monte-carlo", mc), [], files, mc)
 
 
 register_analysis(Analysis("design", _design_applies, _run_design))
@@ -203,6 +205,7 @@ def _evaluate(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
     figures: dict[str, float] = {}
     warnings: list[str] = []
     files: dict[str, bytes] = {}
+    results: dict[str, Any] = {}
     for analysis_name in names:
         analysis = ANALYSES.get(analysis_name)
         if analysis is None:
@@ -216,8 +219,17 @@ def _evaluate(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
             return _error(job, [f"{job.file}: {analysis_name}: {numerical_problem(exc)}"], name)
         merge_figures(figures, result.figures)
         warnings += [f"{job.file}: {w}" for w in result.warnings]
+        results[analysis_name] = result.result
         for rel, data in result.files.items():  # one folder; a clash goes to a subfolder
             files[f"{analysis_name}/{rel}" if rel in files else rel] = data
+    if job.options.report and job.options.write_files:
+        try:
+            with np.errstate(over="raise", divide="raise", invalid="raise"):
+                files.update(_report_files(job, config, results))
+        except ConfigError as exc:
+            return _error(job, exc.lines(), name)
+        except (ArithmeticError, np.linalg.LinAlgError) as exc:
+            return _error(job, [f"{job.file}: report: {numerical_problem(exc)}"], name)
     verdicts = evaluate_criteria(config.criteria, figures)
     status = overall(verdicts, strict=job.strict)
     record = _record(
@@ -269,6 +281,16 @@ def _guarded(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
     except Exception as exc:  # a bug must not stop the batch: report it on one line
         text = " ".join(str(exc).split()) or "no message"
         return _error(job, [f"{job.file}: internal error: {type(exc).__name__}: {text}"])
+
+
+def _report_files(job: Job, config: Any, results: dict[str, Any]) -> dict[str, bytes]:
+    """``--report``: the config's ``report.html``, by the code of ``dvatool report``, from the
+    results the analyses computed already."""
+    from dvatool.report.build import build_report
+    from dvatool.report.outputs import outputs
+
+    text = job.text if job.text is not None else ""
+    return outputs(build_report(config, job.file, text, command=job.options.command, seed=results))
 
 
 def _ignore_sigint() -> None:

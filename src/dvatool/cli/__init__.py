@@ -14,6 +14,7 @@ from dvatool.cli import corrugation as _corrugation
 from dvatool.cli import design as _design
 from dvatool.cli import materials as _materials
 from dvatool.cli import modes as _modes
+from dvatool.cli import report as _report
 from dvatool.cli import ring as _ring
 from dvatool.cli import scale as _scale
 from dvatool.cli import sensitivity as _sensitivity
@@ -55,6 +56,7 @@ app.command()(_sensitivity.sensitivity)
 app.command()(_scale.scale)
 app.command()(_corrugation.corrugation)
 app.command()(_batch.batch)
+app.command()(_report.report)
 
 
 def main() -> None:

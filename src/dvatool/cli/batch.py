@@ -21,6 +21,7 @@ def _cpu_count() -> int:
 
 
 def batch(
+    ctx: typer.Context,
     paths: Annotated[
         list[str],
         typer.Argument(
@@ -68,6 +69,13 @@ def batch(
             "--plots", help="Also write each config's figures (as its commands' --out would)."
         ),
     ] = False,
+    report: Annotated[
+        bool,
+        typer.Option(
+            "--report",
+            help="Also write each config's report.html (as dvatool report) and DIR/index.html.",
+        ),
+    ] = False,
     format: Annotated[
         OutputFormat,
         typer.Option("--format", "-f", help="Summary on stdout.", case_sensitive=False),
@@ -85,6 +93,8 @@ def batch(
 
     if out is not None and out.exists() and not out.is_dir():
         fail_input([f"--out {out}: exists and is not a folder"])
+    if report and out is None:
+        fail_input(["--report needs --out DIR (the reports and index.html go there)"])
     if junit is not None and junit.is_dir():
         fail_input([f"--junit {junit}: is a folder, expected a file name"])
     if scheduler is not None and jobs is not None:
@@ -94,7 +104,9 @@ def batch(
             paths,
             timeout=timeout or None,
             strict=strict,
-            options=BatchOptions(write_files=out is not None, plots=plots),
+            options=BatchOptions(
+                write_files=out is not None, plots=plots, report=report, command=_command(ctx)
+            ),
         )
         executor, client = _executor(scheduler, jobs, len(job_list))
     except KeyboardInterrupt:
@@ -114,6 +126,10 @@ def batch(
         _shutdown(executor, client, stop_running=result.interrupted)
         try:
             written = write_summaries(result, out, junit)
+            if report and out is not None:
+                from dvatool.report.index import write_index
+
+                written.append(write_index(result, out, command=_command(ctx)))
         except OSError as exc:
             fail_input([f"cannot write the summaries: {exc.filename}: {exc.strerror}"])
         _emit(result, format)
@@ -123,6 +139,14 @@ def batch(
         warn("interrupted while finishing: summaries may be missing; every file written is whole")
         _leave(EXIT_INTERRUPTED, pool)
     _leave(result.exit_code, pool and result.interrupted)
+
+
+def _command(ctx: typer.Context) -> str:
+    """The command line each report records (less --jobs, --scheduler, ...: see
+    :data:`dvatool.cli.report.NOT_RECORDED`)."""
+    from dvatool.cli.report import command_line
+
+    return command_line(ctx)
 
 
 def _leave(code: int, abandon_pool: bool) -> NoReturn:

@@ -1,0 +1,243 @@
+"""The report's first two sections: the summary (wheelset, absorbers, attenuation, criteria
+verdicts, warnings) and the inputs (the config echoed, highlighted, and the unit of every key).
+"""
+
+from __future__ import annotations
+
+import re
+from typing import TYPE_CHECKING, Any
+
+from markupsafe import Markup, escape
+
+from dvatool.io.render import Column, Table
+from dvatool.report.analyses import Analyses, has_rings
+from dvatool.report.sections import (
+    SECTIONS,
+    Block,
+    Facts,
+    Items,
+    Paragraph,
+    Section,
+    Source,
+    html_table,
+    register_section,
+)
+
+if TYPE_CHECKING:
+    from dvatool.config import Config
+    from dvatool.criteria import Verdict
+
+VERDICT_WORDS = {"pass": "pass", "fail": "fail", "not_evaluated": "not evaluated"}
+
+
+def verdicts(analyses: Analyses) -> list[Verdict]:
+    """The ``[criteria]`` verdicts on the figures of every analysis batch runs here."""
+    from dvatool.criteria import evaluate_criteria
+
+    return analyses.get(
+        "verdicts", lambda: evaluate_criteria(analyses.config.criteria, analyses.figures())
+    )
+
+
+def overall_verdict(analyses: Analyses) -> str:
+    """``pass``, ``fail``, or ``no criteria`` (the config has no ``[criteria]``)."""
+    from dvatool.criteria import overall
+
+    found = verdicts(analyses)
+    return overall(found) if found else "no criteria"
+
+
+def warnings(analyses: Analyses) -> list[str]:
+    """The warnings of every analysis of the report (as the commands print them)."""
+    out: list[str] = list(analyses.design().warnings)
+    if has_rings(analyses.config):
+        out += analyses.rings().warnings
+    corrugation = analyses._cache.get("corrugation")
+    if corrugation is not None:
+        out += corrugation.warnings
+    return list(dict.fromkeys(out))
+
+
+def _figure_unit(name: str) -> str:
+    from dvatool.criteria import CRITERIA
+
+    base = name.split("[")[0]
+    return next((c.unit for c in CRITERIA.values() if c.figure == base), "")
+
+
+def _summary(analyses: Analyses) -> list[Block]:
+    from dvatool.design.report import ABSORBER_COLUMNS, MODE_COLUMNS, DesignReport
+
+    config = analyses.config
+    design = analyses.design()
+    model = design.model
+    report = DesignReport(design)
+    torsion = [
+        f"{f:.6g} Hz"
+        for f, n in zip(model.frequencies_hz, model.mode_numbers, strict=True)
+        if n > 0
+    ][:4]
+    blocks: list[Block] = [
+        Facts(
+            [
+                ("wheelset", config.name or analyses.file),
+                ("file", analyses.file),
+                ("description", f"{model.source}, {model.n_modes} modes, stations "
+                 f"{', '.join(model.stations)}"),
+                ("rolling radius", f"{model.rolling_radius:g} m"),
+                ("response station", design.station),
+                ("first torsion modes", ", ".join(torsion) or "none"),
+                ("verdict", VERDICT_WORDS.get(overall_verdict(analyses), "no criteria")),
+            ]
+        )
+    ]
+    keep = {"name", "mode", "station", "method", "inertia_ratio", "inertia",
+            "tuned_frequency_hz", "stiffness", "damping"}
+    if design.absorbers:
+        blocks.append(
+            html_table(
+                Table("Absorbers", [c for c in ABSORBER_COLUMNS if c.key in keep],
+                      report.absorber_records()),
+                "summary-absorbers",
+            )
+        )
+        keep_modes = {"index", "frequency_hz", "attenuation_db"}
+        blocks.append(
+            html_table(
+                Table(
+                    f"Attenuation per targeted mode at {design.station} (dvatool design)",
+                    [c for c in MODE_COLUMNS if c.key in keep_modes],
+                    report.mode_records(),
+                ),
+                "summary-attenuation",
+            )
+        )
+    figures = analyses.figures()
+    if figures:
+        from dvatool.criteria import _natural
+
+        blocks.append(
+            html_table(
+                Table(
+                    "Key figures (the values [criteria] limits)",
+                    [Column("figure", "figure", "s"), Column("value", "value", ".4g"),
+                     Column("unit", "unit", "s")],
+                    [
+                        {"figure": k, "value": figures[k], "unit": _figure_unit(k) or "-"}
+                        for k in sorted(figures, key=_natural)
+                    ],
+                ),
+                "summary-figures",
+            )
+        )
+    found = verdicts(analyses)
+    if found:
+        blocks.append(
+            html_table(
+                Table(
+                    "Criteria",
+                    [
+                        Column("name", "criterion", "s"),
+                        Column("status", "verdict", "s"),
+                        Column("message", "figure, limit and margin", "s"),
+                    ],
+                    [
+                        {"name": v.name, "status": VERDICT_WORDS[v.status],
+                         "message": v.message()}
+                        for v in found
+                    ],
+                ),
+                "summary-criteria",
+            )
+        )
+    else:
+        blocks.append(Paragraph("No [criteria] in the config: no verdict (docs/ci.md)."))
+    found_warnings = warnings(analyses)
+    if found_warnings:
+        blocks.append(Items("Warnings", found_warnings, css="warnings"))
+    absent = [
+        f"{s.title}: {s.why_absent(config)}"
+        for s in SECTIONS.values()
+        if s.name not in ("summary", "inputs") and not s.applies(config)
+    ]
+    if absent:
+        blocks.append(Items("Not in this report", absent))
+    return blocks
+
+
+# --------------------------------------------------------------------------------------------
+# Inputs
+# --------------------------------------------------------------------------------------------
+
+_TOKEN = re.compile(
+    r"""(?P<comment>\#.*$)
+      |(?P<string>"(?:[^"\\]|\\.)*"|'[^']*')
+      |(?P<header>^\s*\[\[?[^\]]*\]\]?)
+      |(?P<key>^\s*[A-Za-z0-9_\-."]+(?=\s*=)|(?<=[{,])\s*[A-Za-z0-9_\-]+(?=\s*=))
+      |(?P<number>(?<![\w.])[+-]?(?:\d[\d_]*\.?\d*(?:[eE][+-]?\d+)?|inf|nan)(?![\w.]))
+      |(?P<bool>\b(?:true|false)\b)""",
+    re.X | re.M,
+)
+
+
+def highlight_toml(text: str) -> Markup:
+    """TOML text as escaped HTML with ``<span class="tok-...">`` around comments, strings,
+    table headers, keys, numbers and booleans (display only: the file itself is echoed)."""
+    out: list[str] = []
+    for line in text.splitlines():
+        pos = 0
+        parts: list[str] = []
+        for m in _TOKEN.finditer(line):
+            parts.append(str(escape(line[pos : m.start()])))
+            parts.append(f'<span class="tok-{m.lastgroup}">{escape(m.group())}</span>')
+            pos = m.end()
+        parts.append(str(escape(line[pos:])))
+        out.append("".join(parts))
+    return Markup("\n".join(out))
+
+
+def key_units(document: dict[str, Any]) -> Table:
+    """Every number of the file, its key path, value and unit (the scaling table's dimension)."""
+    from dvatool.scaling.rules import TABLE
+    from dvatool.scaling.scale import key_path, numeric_leaves
+
+    table = TABLE.scope("toml")
+    rows = []
+    for loc, value in numeric_leaves(document):
+        rule = table.lookup(loc)
+        rows.append(
+            {
+                "key": key_path(loc),
+                "value": repr(value),
+                "unit": rule.dimension.unit if rule is not None else "?",
+                "dimension": rule.dimension.name if rule is not None else "no rule",
+            }
+        )
+    return Table(
+        "Units of the numbers in the file",
+        [
+            Column("key", "key", "s"),
+            Column("value", "value", "s"),
+            Column("unit", "unit", "s"),
+            Column("dimension", "quantity", "s"),
+        ],
+        rows,
+        notes=["Every key with its unit and default: docs/input-format.md."],
+    )
+
+
+def _inputs(analyses: Analyses) -> list[Block]:
+    import tomllib
+
+    text = analyses.text
+    blocks: list[Block] = [Source(f"{analyses.file} (as read)", highlight_toml(text))]
+    blocks.append(html_table(key_units(tomllib.loads(text)), "inputs-units"))
+    return blocks
+
+
+def _has_text(config: Config) -> bool:
+    return True
+
+
+register_section(Section("summary", "Summary", _has_text, _summary), before="modes")
+register_section(Section("inputs", "Inputs", _has_text, _inputs), after="summary")
