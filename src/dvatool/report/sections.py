@@ -119,8 +119,9 @@ def tables(report: Any, prefix: str, *, skip: Sequence[str] = ()) -> list[HtmlTa
     ]
 
 
-def figure(fig: Any, id: str, title: str, caption: str) -> HtmlFigure:
-    """A feature's matplotlib figure, inlined as SVG (``fig`` is closed)."""
+def figure(fig: Any, name: str, title: str, caption: str) -> HtmlFigure:
+    """A feature's matplotlib figure, inlined as SVG (``fig`` is closed); id ``fig-<name>``."""
+    id = f"fig-{name}"
     return HtmlFigure(id, title, caption, inline_svg(figure_svg(fig), prefix=f"{id}-", title=title))
 
 
