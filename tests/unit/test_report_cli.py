@@ -146,9 +146,7 @@ def test_design_numbers_equal_dvatool_design_json(bench: ParsedPage) -> None:
         assert row["f_a [Hz]"] == f"{a['tuned_frequency_hz']:.6g}"
         assert row["k_a [N m/rad]"] == f"{a['stiffness']:.6g}"
         assert row["c_a [N m s/rad]"] == f"{a['damping']:.5g}"
-    figures = dict(bench.tables["summary-figures"].rows and [
-        (r[0], r[1]) for r in bench.tables["summary-figures"].rows
-    ])
+    figures = {r[0]: r[1] for r in bench.tables["summary-figures"].rows}
     assert figures["attenuation_db[1]"] == f"{js['modes'][0]['attenuation_db']:.2f}"
     # the figure's caption quotes the same numbers
     caption = next(f.caption for f in bench.figures if f.id == "fig-design-receptance")
@@ -177,7 +175,9 @@ def test_ring_numbers_equal_dvatool_ring_json(ring: ParsedPage) -> None:
     assert [r["attenuation [dB]"] for r in sweep] == [
         f"{p['attenuation_db']:.2f}" for p in js["temperature_sweep"]
     ]
-    assert [r["T [°C]"] for r in sweep] == [f"{p['temperature']:.1f}" for p in js["temperature_sweep"]]
+    assert [r["T [°C]"] for r in sweep] == [
+        f"{p['temperature']:.1f}" for p in js["temperature_sweep"]
+    ]
     figures = {r[0]: r[1] for r in ring.tables["summary-figures"].rows}
     assert figures["ring_outer_radius[A1]"] == f"{a1['ring']['outer_radius']:.4g}"
 
@@ -299,4 +299,7 @@ def test_pdf_without_chromium_says_so(tmp_path: Path, monkeypatch: pytest.Monkey
 def test_optimised_design_has_its_tables_and_figure(tmp_path: Path) -> None:
     parsed = parse(write_report(OPTIMISED, tmp_path))
     assert "design-optimisation" in parsed.tables
-    assert [f.id for f in parsed.figures][:2] == ["fig-design-receptance", "fig-design-optimisation"]
+    assert [f.id for f in parsed.figures][:2] == [
+        "fig-design-receptance",
+        "fig-design-optimisation",
+    ]

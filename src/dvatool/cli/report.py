@@ -57,8 +57,7 @@ def report(
         bool,
         typer.Option(
             "--stamp",
-            help="Record the time in the report (without it, the same input gives the same "
-            "bytes).",
+            help="Record the time in the report (without it, the same input gives the same bytes).",
         ),
     ] = False,
 ) -> None:

@@ -55,9 +55,7 @@ def index_rows(result: BatchResult) -> tuple[list[str], list[IndexRow]]:
     names = sorted({f for r in result.records for f in r["figures"]}, key=_natural)
     rows: list[IndexRow] = []
     for r in result.records:
-        reasons = list(r["errors"]) + [
-            c["message"] for c in r["criteria"] if c["status"] == "fail"
-        ]
+        reasons = list(r["errors"]) + [c["message"] for c in r["criteria"] if c["status"] == "fail"]
         report = f"{r['config']}/{REPORT_FILE}"
         rows.append(
             IndexRow(
@@ -73,8 +71,16 @@ def index_rows(result: BatchResult) -> tuple[list[str], list[IndexRow]]:
         )
     for j in result.not_run:
         rows.append(
-            IndexRow(j.config_id, j.file, "", "not_run", "not run", ["-"] * len(names),
-                     ["not run: the batch was interrupted"], "")
+            IndexRow(
+                j.config_id,
+                j.file,
+                "",
+                "not_run",
+                "not run",
+                ["-"] * len(names),
+                ["not run: the batch was interrupted"],
+                "",
+            )
         )
     rows.sort(key=lambda row: (ORDER[row.status], row.config))
     return names, rows
@@ -85,12 +91,16 @@ def index_html(result: BatchResult, *, command: str = "") -> str:
 
     names, rows = index_rows(result)
     counts: dict[str, Any] = result.counts
-    return environment().get_template("index.html.j2").render(
-        figures=names,
-        rows=rows,
-        counts=counts,
-        status="interrupted" if result.interrupted else result.status,
-        provenance=[("command", command), *versions()] if command else versions(),
+    return (
+        environment()
+        .get_template("index.html.j2")
+        .render(
+            figures=names,
+            rows=rows,
+            counts=counts,
+            status="interrupted" if result.interrupted else result.status,
+            provenance=[("command", command), *versions()] if command else versions(),
+        )
     )
 
 

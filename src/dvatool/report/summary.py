@@ -82,22 +82,35 @@ def _summary(analyses: Analyses) -> list[Block]:
             [
                 ("wheelset", config.name or analyses.file),
                 ("file", analyses.file),
-                ("description", f"{model.source}, {model.n_modes} modes, stations "
-                 f"{', '.join(model.stations)}"),
+                (
+                    "description",
+                    f"{model.source}, {model.n_modes} modes, stations {', '.join(model.stations)}",
+                ),
                 ("rolling radius", f"{model.rolling_radius:g} m"),
                 ("response station", design.station),
                 ("first torsion modes", ", ".join(torsion) or "none"),
-                ("verdict", VERDICT_WORDS.get(overall_verdict(analyses), "no criteria")),
             ]
         )
     ]
-    keep = {"name", "mode", "station", "method", "inertia_ratio", "inertia",
-            "tuned_frequency_hz", "stiffness", "damping"}
+    keep = {
+        "name",
+        "mode",
+        "station",
+        "method",
+        "inertia_ratio",
+        "inertia",
+        "tuned_frequency_hz",
+        "stiffness",
+        "damping",
+    }
     if design.absorbers:
         blocks.append(
             html_table(
-                Table("Absorbers", [c for c in ABSORBER_COLUMNS if c.key in keep],
-                      report.absorber_records()),
+                Table(
+                    "Absorbers",
+                    [c for c in ABSORBER_COLUMNS if c.key in keep],
+                    report.absorber_records(),
+                ),
                 "summary-absorbers",
             )
         )
@@ -115,15 +128,23 @@ def _summary(analyses: Analyses) -> list[Block]:
     figures = analyses.figures()
     if figures:
         from dvatool.criteria import _natural
+        from dvatool.report.index import figure_text
 
         blocks.append(
             html_table(
                 Table(
-                    "Key figures (the values [criteria] limits)",
-                    [Column("figure", "figure", "s"), Column("value", "value", ".4g"),
-                     Column("unit", "unit", "s")],
+                    "Key figures (the values [criteria] limits; as in dvatool batch's summary)",
                     [
-                        {"figure": k, "value": figures[k], "unit": _figure_unit(k) or "-"}
+                        Column("figure", "figure", "s"),
+                        Column("value", "value", "s"),
+                        Column("unit", "unit", "s"),
+                    ],
+                    [
+                        {
+                            "figure": k,
+                            "value": figure_text(k, figures[k]),
+                            "unit": _figure_unit(k) or "-",
+                        }
                         for k in sorted(figures, key=_natural)
                     ],
                 ),
@@ -142,8 +163,7 @@ def _summary(analyses: Analyses) -> list[Block]:
                         Column("message", "figure, limit and margin", "s"),
                     ],
                     [
-                        {"name": v.name, "status": VERDICT_WORDS[v.status],
-                         "message": v.message()}
+                        {"name": v.name, "status": VERDICT_WORDS[v.status], "message": v.message()}
                         for v in found
                     ],
                 ),
