@@ -96,3 +96,18 @@ def test_report_needs_out(tree: Path) -> None:
     assert res.stderr.strip().splitlines() == [
         "error: --report needs --out DIR (the reports and index.html go there)"
     ]
+
+
+def test_scheduler_gives_the_same_reports(one_job: Path, tree: Path, tmp_path: Path) -> None:
+    from distributed import LocalCluster
+
+    out = tmp_path / "d"
+    with LocalCluster(
+        n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
+    ) as cluster:
+        res = run("batch", tree, "--out", out, "--report", "--scheduler", cluster.scheduler_address)
+    assert res.exit_code == 2, res.output
+    for name in ("index.html", "ring/report.html", "short/report.html"):
+        assert (out / name).read_bytes().replace(bytes(str(out), "utf-8"), b"OUT") == (
+            one_job / name
+        ).read_bytes().replace(bytes(str(one_job), "utf-8"), b"OUT"), name

@@ -303,3 +303,31 @@ def test_optimised_design_has_its_tables_and_figure(tmp_path: Path) -> None:
         "fig-design-receptance",
         "fig-design-optimisation",
     ]
+
+
+def test_a_new_section_is_a_function_and_a_registration() -> None:
+    from dvatool.config import load_config
+    from dvatool.design.plots import plot_receptance
+    from dvatool.report.build import build_report, report_html
+    from dvatool.report.sections import SECTIONS, Paragraph, Section, figure, register_section
+
+    def build(analyses):
+        d = analyses.design()
+        return [
+            Paragraph(f"{len(d.absorbers)} absorbers"),
+            figure(plot_receptance, d, "x", "T", "C"),
+        ]
+
+    register_section(Section("extra", "Extra", lambda c: True, build), after="design")
+    try:
+        names = list(SECTIONS)
+        assert names[names.index("design") + 1] == "extra"
+        html = report_html(
+            build_report(load_config(BENCH), str(BENCH), BENCH.read_text(), command="test")
+        )
+    finally:
+        SECTIONS.pop("extra")
+    parsed = parse(html)
+    sections = [a["id"] for t, a in parsed.tags if t == "section"]
+    assert sections[sections.index("design") + 1] == "extra"
+    assert "2 absorbers" in parsed.text and "fig-x" in [f.id for f in parsed.figures]

@@ -8,7 +8,7 @@ new section is a function and one :func:`register_section` call::
 
     def _placement(analyses: Analyses) -> list[Block]:
         result = analyses.get("placement", lambda: run_placement(analyses.config, analyses.file))
-        return [*tables(PlacementReport(result), "placement"), figure(plot_placement(result), ...)]
+        return [*tables(PlacementReport(result), "placement"), figure(plot_placement, result, ...)]
 
     register_section(Section("placement", "Placement", lambda c: c.placement is not None,
                              _placement, absent="no [placement] section"), after="design")
@@ -16,6 +16,7 @@ new section is a function and one :func:`register_section` call::
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -119,10 +120,18 @@ def tables(report: Any, prefix: str, *, skip: Sequence[str] = ()) -> list[HtmlTa
     ]
 
 
-def figure(fig: Any, name: str, title: str, caption: str) -> HtmlFigure:
-    """A feature's matplotlib figure, inlined as SVG (``fig`` is closed); id ``fig-<name>``."""
+_PYPLOT = threading.Lock()  # pyplot keeps global state: one figure at a time per process
+
+
+def figure(
+    plot: Callable[[Any], Any], record: Any, name: str, title: str, caption: str
+) -> HtmlFigure:
+    """``plot(record)`` (a feature's plot function and the record it draws), inlined as SVG;
+    id ``fig-<name>``. Drawn under a lock: a Dask worker may run several configs in threads."""
     id = f"fig-{name}"
-    return HtmlFigure(id, title, caption, inline_svg(figure_svg(fig), prefix=f"{id}-", title=title))
+    with _PYPLOT:
+        svg = figure_svg(plot(record))
+    return HtmlFigure(id, title, caption, inline_svg(svg, prefix=f"{id}-", title=title))
 
 
 # --------------------------------------------------------------------------------------------
@@ -204,7 +213,8 @@ def _design(analyses: Analyses) -> list[Block]:
     label = "absorbers" if len(result.absorbers) > 1 else "absorber"
     blocks.append(
         figure(
-            plot_receptance(result),
+            plot_receptance,
+            result,
             "design-receptance",
             f"Rolling-direction receptance at {result.station} without and with the {label}",
             "Analogue of seed Figure 7: |R_xx| at the response station in dB re 1 m/N over "
@@ -215,7 +225,8 @@ def _design(analyses: Analyses) -> list[Block]:
     if any(a.optimisation is not None for a in result.absorbers):
         blocks.append(
             figure(
-                plot_optimisation(result),
+                plot_optimisation,
+                result,
                 "design-optimisation",
                 "Optimised absorbers against their equal-peak start",
                 "|R_xx| over each targeted mode's band in dB re 1 m/N: without absorbers, with "
@@ -236,7 +247,8 @@ def _ring(analyses: Analyses) -> list[Block]:
         g = d.ring.geometry
         blocks.append(
             figure(
-                plot_ring_section(d),
+                plot_ring_section,
+                d,
                 f"ring-section-{d.absorber.name}",
                 f"Cross-section of the ring of {d.absorber.name} on the axle",
                 f"{d.absorber.name}: {d.spec.material} layer h = {1e3 * g.layer_thickness:.3f} "
@@ -251,7 +263,8 @@ def _ring(analyses: Analyses) -> list[Block]:
     )
     blocks.append(
         figure(
-            plot_attenuation_vs_temperature(result),
+            plot_attenuation_vs_temperature,
+            result,
             "ring-temperature",
             "Attenuation of the realised rings vs temperature",
             f"Attenuation [dB] of each ring's mode over the service temperature range [°C] "
@@ -272,7 +285,8 @@ def _sensitivity(analyses: Analyses) -> list[Block]:
     design = report.payload()["design"]
     blocks.append(
         figure(
-            plot_sweep(sw),
+            plot_sweep,
+            sw,
             "sensitivity-inertia",
             f"Attenuation of mode {sw.study.mode} vs the change of the absorber inertia",
             "Analogue of seed Figure 8: attenuation [dB] vs the change of the absorber's "
@@ -294,7 +308,8 @@ def _monte_carlo(analyses: Analyses) -> list[Block]:
     blocks: list[Block] = [*tables(MonteCarloReport(mc), "monte-carlo")]
     blocks.append(
         figure(
-            plot_histogram(mc),
+            plot_histogram,
+            mc,
             "monte-carlo-histogram",
             f"Distribution of the attenuation of mode {mc.study.mode} over scattered designs",
             f"Histogram of the attenuation [dB] over {mc.samples} designs drawn from "
@@ -324,14 +339,16 @@ def _corrugation(analyses: Analyses) -> list[Block]:
     return [
         *tables(CorrugationReport(result), "corrugation"),
         figure(
-            plot_growth(result),
+            plot_growth,
+            result,
             "corrugation-growth",
             "Corrugation growth rate vs frequency and wavelength",
             "Analogue of seed Figure 10: growth rate Re G per wheel passage vs frequency [Hz] "
             "and wavelength [m], without and with the absorbers.",
         ),
         figure(
-            plot_grinding(result),
+            plot_grinding,
+            result,
             "corrugation-grinding",
             "Months between grindings vs inertia ratio",
             f"Analogue of seed Figure 11: months between grindings vs the absorbers' inertia "
