@@ -128,3 +128,21 @@ def test_batch_monte_carlo_of_a_ring_config_studies_the_ring(tmp_path):
     config = parse_config(read_toml(path), str(path))
     out = _run_monte_carlo(config, str(path), BatchOptions(write_files=False))
     assert 0.0 < out.figures["yield"] < 1.0
+
+
+def test_ring_study_of_a_shaft_line_is_dvatool_ring():
+    """A ring study of a many-mode shaft line (the metro ring config: its FE model has modes far
+    above the band, which the pole set-up reduces; a ring spring is known on the real axis only,
+    so that reduction must not polish at complex frequencies): the design point and the sweep
+    over the ring's temperatures equal ``dvatool ring`` (1e-4 dB)."""
+    path = RING.parent / "metro_wheelset_ring.toml"
+    config = load_config(path)
+    study, rings = se.ring_study(config, material_library(config, []))
+    points = rings.designs[0].sweep
+    temps = np.array([p.temperature for p in points])
+    sw = sr.sweep(study, [se.parameter("temperature")], [temps])
+    assert sw.design.peak_attenuation_db[0] == pytest.approx(
+        rings.modes[0].attenuation_db, abs=1e-4
+    )
+    ring_db = np.array([p.attenuation_db for p in points])
+    np.testing.assert_allclose(sw.metrics.peak_attenuation_db, ring_db, atol=1e-4)

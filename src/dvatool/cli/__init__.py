@@ -16,6 +16,7 @@ from dvatool.cli import identify as _identify
 from dvatool.cli import materials as _materials
 from dvatool.cli import modes as _modes
 from dvatool.cli import place as _place
+from dvatool.cli import report as _report
 from dvatool.cli import ring as _ring
 from dvatool.cli import scale as _scale
 from dvatool.cli import schema as _schema
@@ -61,6 +62,7 @@ app.command()(_batch.batch)
 app.command()(_place.place)
 app.command()(_schema.schema)
 app.command()(_identify.identify)
+app.command()(_report.report)
 
 
 def main() -> None:

@@ -238,7 +238,9 @@ def reduced_coupled_poles(system: PeakSystem, batch: DesignBatch, upto: float) -
     keep = np.flatnonzero(np.any(wk <= 3.0 * upto, axis=0))
     far = np.setdiff1d(np.arange(system.n_modes), keep)
     shared = far.size and np.all(wk[:, far] == wk[:1, far])
-    if keep.size == system.n_modes or not shared:
+    # a ring spring k*(omega, T) is known on the real axis only: the Newton polish on the full
+    # receptance at complex frequencies cannot run, so a ring study solves the full eigenproblem
+    if keep.size == system.n_modes or not shared or system.has_rings:
         return _window(positive_frequency_poles(coupled_poles(system, batch), scale), upto)
     wf = wk[0, far]
     phi_d = system.shapes[far, 1:]
