@@ -146,3 +146,15 @@ def test_ring_study_of_a_shaft_line_is_dvatool_ring():
     )
     ring_db = np.array([p.attenuation_db for p in points])
     np.testing.assert_allclose(sw.metrics.peak_attenuation_db, ring_db, atol=1e-4)
+
+
+def test_multi_ring_absorber_is_refused_not_misaligned():
+    """A study gives each absorber one spring: an absorber of N > 1 rings is refused with the
+    reason instead of being studied as one ring."""
+    from dvatool.config import parse_config
+
+    raw = load_config(RING).model_dump(exclude_none=True)
+    raw["absorbers"][0]["ring"]["count"] = 2
+    config = parse_config(raw)
+    with pytest.raises(se.SensitivityError, match="count > 1"):
+        se.ring_study(config, material_library(config, []))

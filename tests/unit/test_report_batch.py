@@ -55,12 +55,12 @@ def test_reports_and_index_written(one_job: Path, tree: Path) -> None:
     rows = index.tables["index"].records()
     assert [r["verdict"] for r in rows] == ["error", "fail", "pass"]
     assert rows[0]["config"].startswith("broken") and "must be > 0" in rows[0]["reason"]
-    assert "min_attenuation_db[mode 2]: 17.80 dB < 18.00 dB required" in rows[1]["reason"]
+    assert "min_attenuation_db[mode 2]: 17.60 dB < 18.00 dB required" in rows[1]["reason"]
     links = [a["href"] for t, a in index.tags if t == "a"]
     assert links == ["short/report.html", "ring/report.html"]
     for link in links:  # every link resolves to a report
         assert (one_job / link).is_file()
-    assert rows[2]["attenuation_db[1]"] == "20.66"
+    assert rows[2]["attenuation_db[1]"] == "22.88"  # the ring config designed, A2 at the gear
 
 
 def test_batch_report_equals_dvatool_report(one_job: Path, tree: Path, tmp_path: Path) -> None:

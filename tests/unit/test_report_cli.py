@@ -116,9 +116,9 @@ def test_sections_of_each_config(bench: ParsedPage, ring: ParsedPage, curve: Par
     def sections(p: ParsedPage) -> list[str]:
         return [a["id"] for t, a in p.tags if t == "section"]
 
-    common = ["summary", "inputs", "modes", "design", "sensitivity"]
+    common = ["summary", "inputs", "modes", "design", "placement", "sensitivity"]
     assert sections(bench) == [*common, "monte-carlo", "provenance"]
-    assert sections(ring) == [*common[:4], "ring", "sensitivity", "provenance"]
+    assert sections(ring) == [*common[:5], "ring", "sensitivity", "provenance"]
     assert sections(curve) == [*common, "corrugation", "provenance"]
     assert "Viscoelastic rings: no [absorbers.ring] section" in bench.text
 
@@ -299,7 +299,7 @@ def test_pdf_without_chromium_says_so(tmp_path: Path, monkeypatch: pytest.Monkey
 def test_optimised_design_has_its_tables_and_figure(tmp_path: Path) -> None:
     parsed = parse(write_report(OPTIMISED, tmp_path))
     assert "design-optimisation" in parsed.tables
-    assert [f.id for f in parsed.figures][:2] == [
+    assert [f.id for f in parsed.figures if f.id.startswith("fig-design")][:2] == [
         "fig-design-receptance",
         "fig-design-optimisation",
     ]

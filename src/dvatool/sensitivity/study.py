@@ -213,6 +213,18 @@ def ring_study(
     """
     from dvatool.ring.run import run_rings
 
+    several = [
+        a.name or f"A{i + 1}"
+        for i, a in enumerate(config.absorbers)
+        if a.ring is not None and a.ring.count > 1
+    ]
+    if several:
+        # the study gives each absorber one spring; N rings of one absorber are N springs
+        raise SensitivityError(
+            f"absorber(s) {', '.join(several)} have count > 1 rings: the sensitivity study of "
+            "multi-ring absorbers is not available (study each ring count = 1, or use "
+            "dvatool ring's temperature sweep)"
+        )
     rings = run_rings(config, library, file)
     absorbers = [m.absorber for m in rings.mounted]
     springs: list[RingSpring | None] = [None] * len(absorbers)
