@@ -19,7 +19,7 @@ if TYPE_CHECKING:
     from dvatool.corrugation.run import CorrugationResult
     from dvatool.design.run import DesignResult
     from dvatool.materials.models import MaterialLibrary
-    from dvatool.ring.run import RingResult
+    from dvatool.ring.records import RingResult
     from dvatool.sensitivity.run import MonteCarlo, Sweep
     from dvatool.sensitivity.study import Study
 

@@ -16,7 +16,7 @@ from dvatool.io.render import Table, report_files
 from dvatool.ring.report import RingReport
 
 if TYPE_CHECKING:
-    from dvatool.ring.run import RingResult
+    from dvatool.ring.records import RingResult
 
 # ``dvatool design`` writes its own modes.csv, and batch puts both commands' files in one
 # folder: the ring's per-mode table gets a file name of its own (the table is unchanged)

@@ -12,7 +12,7 @@ from dvatool.io.plotting import _pyplot
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from dvatool.ring.run import RingDesign, RingResult
+    from dvatool.ring.records import RingDesign, RingResult
 
 ELASTOMER = "#e8a33d"
 METAL = "#8fa8c8"

@@ -9,7 +9,7 @@ from dvatool.design.report import LOSS_FACTOR_COLUMNS, absorber_record
 from dvatool.io.render import Column, Table
 from dvatool.materials.models import MaterialLibrary
 from dvatool.ring.mounted import CONSTRAINT_NAMES
-from dvatool.ring.run import RingDesign, RingPartDesign, RingResult, TuningSummary
+from dvatool.ring.records import RingDesign, RingPartDesign, RingResult, TuningSummary
 
 
 def summary_record(s: TuningSummary, rank: int | None = None) -> dict[str, Any]:

@@ -13,7 +13,7 @@ the unconstrained H-infinity optimum (:func:`dvatool.design.optimise.material_co
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -41,10 +41,17 @@ from dvatool.ring.mounted import (
     size_ring,
     tuned_frequency_hz,
 )
+from dvatool.ring.records import (
+    ModeResult,
+    RingDesign,
+    RingPartDesign,
+    RingResult,
+    TemperaturePoint,
+    TuningSummary,
+)
 from dvatool.ring.schema import AUTO, RingSpec
 from dvatool.ring.worstcase import (
     RingPart,
-    WorstCase,
     WorstCaseProblem,
     continuous_worst,
     smallest_width,
@@ -52,128 +59,6 @@ from dvatool.ring.worstcase import (
 )
 
 MAX_RESIZE = 8  # closest-feasible iterations (inertia that fits <-> tuning for that inertia)
-
-
-@dataclass(frozen=True)
-class TemperaturePoint:
-    """The realised ring at one temperature (geometry fixed, G*(f, T) changes)."""
-
-    temperature: float  # degC
-    tuned_frequency_hz: float
-    storage_modulus: float  # Pa, at the tuning
-    loss_factor: float
-    stiffness: float  # N m/rad, at the tuning
-    attenuation_db: float  # of the ring's mode, all absorbers installed
-
-
-@dataclass(frozen=True)
-class RingPartDesign:
-    """One sized ring of an absorber (the only one, or one of its ``count`` rings)."""
-
-    name: str  # "A1", or "A1-1", "A1-2", ... for several rings
-    ring: Ring
-    sizing: Sizing
-    absorber: Absorber  # J of the ring, k_a and c_a at its tuning, design temperature
-    tuned_frequency_hz: float
-    loss_factor: float
-    sweep: list[TemperaturePoint] = field(default_factory=list)
-
-
-@dataclass(frozen=True)
-class TuningSummary:
-    """A ring design in brief: the design-temperature ring beside the worst-case one, or a
-    candidate material of a selection (SI, dB, degC)."""
-
-    material: str
-    tuning: str
-    feasible: bool
-    limits: tuple[str, ...]
-    layer_thickness: tuple[float, ...]  # per ring [m]
-    outer_radius: tuple[float, ...]  # [m]
-    width: tuple[float, ...]  # [m]
-    mass: float  # all rings [kg]
-    tuned_frequency_hz: tuple[float, ...]  # at the design temperature [Hz]
-    attenuation_db: float  # at the design temperature, nominal host [dB]
-    worst: WorstCase
-    outside_data: str = ""  # why the material's data do not cover its use ("" when they do)
-    sweep: tuple[tuple[float, float], ...] = ()  # (T [degC], attenuation [dB])
-    message: str = ""
-
-    @property
-    def eligible(self) -> bool:
-        """Fits and is used inside its data: may head a ranking."""
-        return self.feasible and not self.outside_data
-
-
-@dataclass(frozen=True)
-class RingDesign:
-    """One absorber realised as one ring or ``count`` rings side by side."""
-
-    index: int  # position in config.absorbers
-    spec: RingSpec
-    ideal: Absorber  # the equal-peak design
-    absorber: Absorber  # the realised absorber (rings together: J and k_a, c_a summed)
-    ring: Ring  # the (first) ring
-    sizing: Sizing  # of the whole: feasible only when every ring realises its target
-    tuned_frequency_hz: float
-    loss_factor: float
-    attenuation_db: float
-    sweep: list[TemperaturePoint]  # of the (first) ring
-    # the unconstrained H-infinity optimum of the same inertia, others installed
-    # (:func:`dvatool.design.optimise.material_comparison`)
-    loss_factor_needed: float = float("nan")  # 2 zeta of that optimum
-    attenuation_unconstrained_db: float = float("nan")  # its attenuation at the design T
-    attenuation_lost_db: float = float("nan")  # it minus the ring's
-    material: str = ""  # the elastomer used (the chosen one when selecting)
-    tuning: str = "material-optimum"  # the tuning used
-    worst: WorstCase | None = None  # over the continuous range and the host scatter
-    parts: list[RingPartDesign] = field(default_factory=list)
-    design_temperature_tuning: TuningSummary | None = None  # worst-case tuning only
-    candidates: list[TuningSummary] = field(default_factory=list)  # ranked, when selecting
-    single_ring_worst_db: float | None = None  # count > 1: the best single ring's worst case
-    ideal_attenuation_db: float = float("nan")  # equal-peak ideal, its mode
-
-    @property
-    def worst_case(self) -> WorstCase | TemperaturePoint:
-        """Smallest attenuation over the temperature range (continuous) and the scatter."""
-        if self.worst is not None:
-            return self.worst
-        return min(self.sweep, key=lambda p: p.attenuation_db)
-
-
-@dataclass(frozen=True)
-class ModeResult:
-    """Band peaks of one mode with the realised rings, and the equal-peak ideal's dB."""
-
-    mode: int
-    frequency_hz: float
-    peak_without: float
-    peak_with: float
-    peak_frequency_with_hz: float
-    attenuation_db: float
-    equal_peak_attenuation_db: float
-
-
-@dataclass(frozen=True)
-class RingResult:
-    """``dvatool ring``: rings, their attenuation at the design temperature and over T."""
-
-    name: str
-    model: TorsionModel
-    station: str
-    temperature: float
-    mounted: list[Mounted]
-    designs: list[RingDesign]
-    modes: list[ModeResult]
-    ideal: DesignResult
-    warnings: list[str] = field(default_factory=list)
-    absorbers: list[Absorber] = field(default_factory=list)  # one per config absorber
-
-    @property
-    def whole(self) -> list[Absorber]:
-        """One absorber per config absorber: a ring absorber's rings together, the others as
-        designed."""
-        return self.absorbers or [m.absorber for m in self.mounted]
 
 
 def _constraints(spec: RingSpec, max_width: float | None = None) -> RingConstraints:
@@ -521,168 +406,32 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
             f"rings have different design temperatures {sorted(temps)} degC; the wheelset is "
             f"evaluated at {temperature:g} degC (the first ring's)"
         )
-    ideal_db = {m.mode: m.attenuation_db for m in ideal.modes}
     built: dict[int, _Built] = {}
     ranked: dict[int, list[TuningSummary]] = {}
     for i, spec in specs:
-        others = [m for j, ms in enumerate(installed) if j != i for m in ms]
-        a = ideal_absorbers[i]
-        metal = library[spec.ring_material]
-        problem = WorstCaseProblem(
+        built[i], ranked[i] = _choose_ring(
+            model, station, spec, ideal_absorbers[i], installed, i, library, warnings
+        )
+        installed[i] = [p.ring.mounted(p.absorber) for p in built[i].parts]
+    mounted = [m for ms in installed for m in ms]
+    modes = _mode_results(model, station, mounted, ideal, temperature)
+    designs = [
+        _ring_design(
             model,
             station,
-            a,
-            others,
-            spec.temperature_range,
-            spec.temperature,
-            spec.frequency_scatter,
+            spec,
+            i,
+            ideal_absorbers[i],
+            built[i],
+            ranked[i],
+            installed,
+            modes,
+            ideal,
+            temperature,
+            warnings,
         )
-        names = _candidate_names(spec, library)
-        selecting = spec.selecting
-        candidates = [
-            _design_candidate(
-                model, station, spec, a, library[n], metal, others, problem, full=not selecting
-            )
-            for n in names
-        ]
-        order = sorted(range(len(candidates)), key=lambda k: _rank_key(candidates[k].summary))
-        chosen = candidates[order[0]]
-        if selecting:
-            ranked[i] = [candidates[k].summary for k in order]
-            chosen = _design_candidate(
-                model,
-                station,
-                spec,
-                a,
-                library[chosen.material],
-                metal,
-                others,
-                problem,
-                full=True,
-            )
-            top = ranked[i][0]
-            if not top.eligible:
-                why = "fits" if not top.feasible else "is used inside its data range"
-                warnings.append(
-                    f"{a.name}: no candidate material {why}; {chosen.material} is the best of "
-                    "those that remain (see the ranking)"
-                )
-        built[i] = chosen
-        installed[i] = [p.ring.mounted(p.absorber) for p in chosen.parts]
-        for p in chosen.parts:
-            for problem_text in p.ring.material.outside_range(
-                p.tuned_frequency_hz, spec.temperature
-            ):
-                warnings.append(f"{p.name}: material {chosen.material}: {problem_text}")
-        if not chosen.sizing.feasible:
-            binding = ", ".join(chosen.sizing.limits)
-            warnings.append(
-                f"{a.name}: no ring meets the targets ({binding} binds): {chosen.sizing.message}"
-            )
-
-    mounted = [m for ms in installed for m in ms]
-    targeted = [m.mode for m in ideal.modes]
-    no_abs = {m: band_peak(model, station, m, (), temperature)[1] for m in targeted}
-
-    def attenuations(mode: int, temps: list[float]) -> list[float]:
-        peaks = band_peaks(model, station, mode, mounted, temps)[1]
-        return [float(x) for x in 20.0 * np.log10(no_abs[mode] / peaks)]
-
-    modes = []
-    for m in ideal.modes:
-        w1, p1 = band_peak(model, station, m.mode, mounted, temperature)
-        modes.append(
-            ModeResult(
-                mode=m.mode,
-                frequency_hz=m.frequency_hz,
-                peak_without=no_abs[m.mode],
-                peak_with=p1,
-                peak_frequency_with_hz=w1 / TWO_PI,
-                attenuation_db=float(20.0 * np.log10(no_abs[m.mode] / p1)),
-                equal_peak_attenuation_db=m.attenuation_db,
-            )
-        )
-    by_mode = {m.mode: m.attenuation_db for m in modes}
-    designs = []
-    for i, spec in specs:
-        b = built[i]
-        a = ideal_absorbers[i]
-        first = b.parts[0]
-        compare = len(b.parts) == 1
-        if compare:
-            own = [p.ring.mounted(p.absorber) for p in b.parts]
-            rest = [m for j, ms in enumerate(installed) if j != i for m in ms]
-            everything = [*rest, *own]
-            vs_free = material_comparison(
-                model,
-                [m.absorber for m in everything],
-                len(everything) - 1,
-                station,
-                springs=[m.ring_spring(spec.temperature) for m in everything],
-            )
-        worst = b.summary.worst
-        sweep_t = _sweep_temperatures(spec, [worst.temperature] if spec.temperature_range else [])
-        swept = dict(zip(sweep_t, attenuations(a.mode, sweep_t), strict=True))
-        att_t = {t: by_mode[a.mode] if t == temperature else swept[t] for t in sweep_t}
-        parts = []
-        outside: list[str] = []
-        for p in b.parts:
-            points = []
-            for t in sweep_t:
-                f_t = p.ring.tuned_frequency_hz(t)
-                g_t = p.ring.material.complex_modulus(f_t, t)
-                points.append(
-                    TemperaturePoint(
-                        temperature=t,
-                        tuned_frequency_hz=f_t,
-                        storage_modulus=float(np.real(g_t)),
-                        loss_factor=float(np.imag(g_t) / np.real(g_t)),
-                        stiffness=float(np.real(g_t)) * p.ring.geometry.geometry_factor,
-                        attenuation_db=att_t[t],
-                    )
-                )
-                outside += p.ring.material.outside_range(f_t, t)
-            parts.append(replace(p, sweep=points))
-        if outside:
-            warnings.append(
-                f"{a.name}: material {b.material} is used outside its stated data "
-                f"range over the temperature sweep ({outside[0]}; {len(outside)} point(s))"
-            )
-        if b.single_ring_worst_db is not None:
-            gain = worst.attenuation_db - b.single_ring_worst_db
-            if gain < 0.05:
-                warnings.append(
-                    f"{a.name}: {spec.count} rings do not beat one ring "
-                    f"({worst.attenuation_db:.2f} dB against {b.single_ring_worst_db:.2f} dB "
-                    "worst case)"
-                )
-        designs.append(
-            RingDesign(
-                index=i,
-                spec=spec,
-                ideal=a,
-                absorber=b.absorber,
-                ring=first.ring,
-                sizing=b.sizing,
-                tuned_frequency_hz=first.tuned_frequency_hz,
-                loss_factor=first.loss_factor,
-                attenuation_db=by_mode[a.mode],
-                sweep=parts[0].sweep,
-                loss_factor_needed=vs_free.loss_factor_needed if compare else float("nan"),
-                attenuation_unconstrained_db=(
-                    vs_free.attenuation_unconstrained_db if compare else float("nan")
-                ),
-                attenuation_lost_db=vs_free.attenuation_lost_db if compare else float("nan"),
-                material=b.material,
-                tuning=spec.resolved_tuning,
-                worst=worst,
-                parts=parts,
-                design_temperature_tuning=b.design_temperature,
-                candidates=ranked.get(i, []),
-                single_ring_worst_db=b.single_ring_worst_db,
-                ideal_attenuation_db=ideal_db.get(a.mode, float("nan")),
-            )
-        )
+        for i, spec in specs
+    ]
     return RingResult(
         name=config.name or "",
         model=model,
@@ -694,4 +443,198 @@ def run_rings(config: Config, library: MaterialLibrary, file: str = "<config>") 
         ideal=ideal,
         warnings=warnings,
         absorbers=[built[i].absorber if i in built else a for i, a in enumerate(ideal_absorbers)],
+    )
+
+
+def _choose_ring(
+    model: TorsionModel,
+    station: str,
+    spec: RingSpec,
+    a: Absorber,
+    installed: list[list[Mounted]],
+    i: int,
+    library: MaterialLibrary,
+    warnings: list[str],
+) -> tuple[_Built, list[TuningSummary]]:
+    """The ring(s) of absorber ``i`` with the others installed: every candidate material
+    designed and ranked (a selection), the best designed in full; warnings appended."""
+    others = [m for j, ms in enumerate(installed) if j != i for m in ms]
+    metal = library[spec.ring_material]
+    problem = WorstCaseProblem(
+        model,
+        station,
+        a,
+        others,
+        spec.temperature_range,
+        spec.temperature,
+        spec.frequency_scatter,
+    )
+    names = _candidate_names(spec, library)
+    selecting = spec.selecting
+    candidates = [
+        _design_candidate(
+            model, station, spec, a, library[n], metal, others, problem, full=not selecting
+        )
+        for n in names
+    ]
+    order = sorted(range(len(candidates)), key=lambda k: _rank_key(candidates[k].summary))
+    chosen = candidates[order[0]]
+    ranking: list[TuningSummary] = []
+    if selecting:
+        ranking = [candidates[k].summary for k in order]
+        chosen = _design_candidate(
+            model,
+            station,
+            spec,
+            a,
+            library[chosen.material],
+            metal,
+            others,
+            problem,
+            full=True,
+        )
+        top = ranking[0]
+        if not top.eligible:
+            why = "fits" if not top.feasible else "is used inside its data range"
+            warnings.append(
+                f"{a.name}: no candidate material {why}; {chosen.material} is the best of "
+                "those that remain (see the ranking)"
+            )
+    for p in chosen.parts:
+        for problem_text in p.ring.material.outside_range(p.tuned_frequency_hz, spec.temperature):
+            warnings.append(f"{p.name}: material {chosen.material}: {problem_text}")
+    if not chosen.sizing.feasible:
+        binding = ", ".join(chosen.sizing.limits)
+        warnings.append(
+            f"{a.name}: no ring meets the targets ({binding} binds): {chosen.sizing.message}"
+        )
+    return chosen, ranking
+
+
+def _mode_results(
+    model: TorsionModel,
+    station: str,
+    mounted: Sequence[Mounted],
+    ideal: DesignResult,
+    temperature: float,
+) -> list[ModeResult]:
+    """The resonance peaks of every targeted mode without and with the rings at the design
+    temperature, beside the equal-peak ideal's attenuation (physics.md §2)."""
+    modes = []
+    for m in ideal.modes:
+        p0 = band_peak(model, station, m.mode, (), temperature)[1]
+        w1, p1 = band_peak(model, station, m.mode, mounted, temperature)
+        modes.append(
+            ModeResult(
+                mode=m.mode,
+                frequency_hz=m.frequency_hz,
+                peak_without=p0,
+                peak_with=p1,
+                peak_frequency_with_hz=w1 / TWO_PI,
+                attenuation_db=float(20.0 * np.log10(p0 / p1)),
+                equal_peak_attenuation_db=m.attenuation_db,
+            )
+        )
+    return modes
+
+
+def _temperature_points(
+    part: RingPartDesign, temps: Sequence[float], att_t: dict[float, float], outside: list[str]
+) -> list[TemperaturePoint]:
+    """One ring's tuning, modulus, loss factor and stiffness at every temperature, with the
+    attenuation of its mode there; uses outside the material's data appended to ``outside``."""
+    points = []
+    for t in temps:
+        f_t = part.ring.tuned_frequency_hz(t)
+        g_t = part.ring.material.complex_modulus(f_t, t)
+        points.append(
+            TemperaturePoint(
+                temperature=t,
+                tuned_frequency_hz=f_t,
+                storage_modulus=float(np.real(g_t)),
+                loss_factor=float(np.imag(g_t) / np.real(g_t)),
+                stiffness=float(np.real(g_t)) * part.ring.geometry.geometry_factor,
+                attenuation_db=att_t[t],
+            )
+        )
+        outside += part.ring.material.outside_range(f_t, t)
+    return points
+
+
+def _ring_design(
+    model: TorsionModel,
+    station: str,
+    spec: RingSpec,
+    i: int,
+    a: Absorber,
+    b: _Built,
+    ranking: list[TuningSummary],
+    installed: list[list[Mounted]],
+    modes: list[ModeResult],
+    ideal: DesignResult,
+    temperature: float,
+    warnings: list[str],
+) -> RingDesign:
+    """The record of absorber ``i``'s ring(s), every ring installed: the comparison with the
+    unconstrained optimum (one ring), the temperature sweep, the worst case; warnings appended."""
+    mounted = [m for ms in installed for m in ms]
+    first = b.parts[0]
+    compare = len(b.parts) == 1
+    if compare:
+        own = [p.ring.mounted(p.absorber) for p in b.parts]
+        rest = [m for j, ms in enumerate(installed) if j != i for m in ms]
+        everything = [*rest, *own]
+        vs_free = material_comparison(
+            model,
+            [m.absorber for m in everything],
+            len(everything) - 1,
+            station,
+            springs=[m.ring_spring(spec.temperature) for m in everything],
+        )
+    worst = b.summary.worst
+    by_mode = {m.mode: m.attenuation_db for m in modes}
+    sweep_t = _sweep_temperatures(spec, [worst.temperature] if spec.temperature_range else [])
+    p0 = next(m.peak_without for m in modes if m.mode == a.mode)
+    peaks = band_peaks(model, station, a.mode, mounted, sweep_t)[1]
+    swept = dict(zip(sweep_t, [float(x) for x in 20.0 * np.log10(p0 / peaks)], strict=True))
+    att_t = {t: by_mode[a.mode] if t == temperature else swept[t] for t in sweep_t}
+    outside: list[str] = []
+    parts = [replace(p, sweep=_temperature_points(p, sweep_t, att_t, outside)) for p in b.parts]
+    if outside:
+        warnings.append(
+            f"{a.name}: material {b.material} is used outside its stated data "
+            f"range over the temperature sweep ({outside[0]}; {len(outside)} point(s))"
+        )
+    if b.single_ring_worst_db is not None:
+        gain = worst.attenuation_db - b.single_ring_worst_db
+        if gain < 0.05:
+            warnings.append(
+                f"{a.name}: {spec.count} rings do not beat one ring "
+                f"({worst.attenuation_db:.2f} dB against {b.single_ring_worst_db:.2f} dB "
+                "worst case)"
+            )
+    ideal_db = {m.mode: m.attenuation_db for m in ideal.modes}
+    nan = float("nan")
+    return RingDesign(
+        index=i,
+        spec=spec,
+        ideal=a,
+        absorber=b.absorber,
+        ring=first.ring,
+        sizing=b.sizing,
+        tuned_frequency_hz=first.tuned_frequency_hz,
+        loss_factor=first.loss_factor,
+        attenuation_db=by_mode[a.mode],
+        sweep=parts[0].sweep,
+        loss_factor_needed=vs_free.loss_factor_needed if compare else nan,
+        attenuation_unconstrained_db=vs_free.attenuation_unconstrained_db if compare else nan,
+        attenuation_lost_db=vs_free.attenuation_lost_db if compare else nan,
+        material=b.material,
+        tuning=spec.resolved_tuning,
+        worst=worst,
+        parts=parts,
+        design_temperature_tuning=b.design_temperature,
+        candidates=ranking,
+        single_ring_worst_db=b.single_ring_worst_db,
+        ideal_attenuation_db=ideal_db.get(a.mode, nan),
     )
