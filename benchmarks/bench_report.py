@@ -10,7 +10,15 @@ Timed, in one run, each as a fresh process (imports included), best of ``--repea
   report adds < 30 %), and ``--plots`` (the batch that draws the figures as PNG files).
 
 Wall clock and CPU time (user + system of the child): the machine is shared, so wall times are
-noisy and the CPU times are the steadier measure. Run: ``python benchmarks/bench_report.py``.
+noisy and the CPU times are the steadier measure.
+
+The report's cost over ``batch`` is then split, in a separate in-process run of ``batch
+--report -j 1``, into the figures (each report figure's plot function plus matplotlib's SVG
+writer, timed around :func:`dvatool.report.sections.figure`) and everything else (the analyses
+a report has and ``batch`` does not run - placement, the Figure 8 sweep, corrugation - and the
+HTML). ``batch`` without ``--plots`` draws no figure at all, so the figures are a cost of their
+own: matplotlib's floor for them, since the report draws each figure with the command's own
+plot function. Run: ``python benchmarks/bench_report.py``.
 """
 
 from __future__ import annotations
@@ -57,6 +65,42 @@ def best(make: callable, repeat: int) -> tuple[float, float]:
     return min(r[0] for r in runs), min(r[1] for r in runs)
 
 
+FIGURE_TIMER = """
+import sys, time
+import dvatool.report.sections as sections
+spent = [0.0, 0]
+draw = sections.figure
+def timed(*args, **kwargs):
+    t0 = time.process_time()
+    try:
+        return draw(*args, **kwargs)
+    finally:
+        spent[0] += time.process_time() - t0
+        spent[1] += 1
+sections.figure = timed
+from dvatool.cli import main
+sys.argv = ["dvatool", "batch", "configs", "--out", sys.argv[1], "-j", "1", "--report"]
+try:
+    main()
+except SystemExit:
+    pass
+print(f"{spent[0]:.6f} {spent[1]}", file=sys.__stdout__)
+"""
+
+
+def figure_time() -> tuple[float, int]:
+    """CPU time [s] that ``batch configs --report -j 1`` spends drawing its report figures,
+    and how many it draws."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = subprocess.run(
+            [sys.executable, "-c", FIGURE_TIMER, tmp],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.split()
+    return float(out[-2]), int(out[-1])
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
@@ -87,7 +131,12 @@ def main() -> None:
     base_w, base_c = results["batch configs"]
     rep_w, rep_c = results["batch configs --report"]
     plot_w, plot_c = results["batch configs --plots"]
+    fig_cpu, n_figures = min((figure_time() for _ in range(args.repeat)), key=lambda r: r[0])
+    rest_c = rep_c - base_c - fig_cpu
     print(
+        f"\nbatch --report adds cpu {rep_c - base_c:.2f} s to batch: {n_figures} figures "
+        f"{fig_cpu:.2f} s ({fig_cpu / n_figures * 1e3:.0f} ms each), the rest {rest_c:.2f} s "
+        f"(+{100 * rest_c / base_c:.0f} % of batch)"
         f"\nbatch --report / batch:        wall x{rep_w / base_w:.2f}, cpu x{rep_c / base_c:.2f}"
         f"\nbatch --report / batch --plots: wall x{rep_w / plot_w:.2f}, cpu x{rep_c / plot_c:.2f}"
         f"\nreport / the commands (bench): wall x"

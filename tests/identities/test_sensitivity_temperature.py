@@ -158,3 +158,18 @@ def test_multi_ring_absorber_is_refused_not_misaligned():
     config = parse_config(raw)
     with pytest.raises(se.SensitivityError, match="count > 1"):
         se.ring_study(config, material_library(config, []))
+
+
+def test_ring_study_on_given_rings_is_the_same_study(ring_case):
+    """``ring_study(..., rings=...)`` (``dvatool batch`` and the report hand in the rings
+    ``dvatool ring`` sized) builds the study that sizing the rings again builds: the same
+    nominal design and the same swept attenuation, exactly."""
+    study, rings = ring_case
+    config = load_config(RING)
+    again, given = se.ring_study(config, material_library(config, []), rings=rings)
+    assert given is rings
+    temps = np.array([p.temperature for p in rings.designs[0].sweep])
+    a = sr.sweep(study, [se.parameter("temperature")], [temps])
+    b = sr.sweep(again, [se.parameter("temperature")], [temps])
+    np.testing.assert_array_equal(a.metrics.peak_attenuation_db, b.metrics.peak_attenuation_db)
+    assert a.design.peak_attenuation_db == b.design.peak_attenuation_db

@@ -44,11 +44,16 @@ class AnalysisOutput:
 @dataclass(frozen=True)
 class Analysis:
     """An analysis ``batch`` can run: ``applies(config)`` says whether a config asks for it;
-    ``run(config, file, options)`` may raise ``ConfigError`` or an arithmetic error."""
+    ``run(config, file, options)`` may raise ``ConfigError`` or an arithmetic error.
+
+    ``uses_results``: ``run`` also takes ``results=``, the result objects of the analyses run
+    before it on this config (by name), to build on them instead of computing them again.
+    """
 
     name: str
     applies: Callable[[Any], bool]
-    run: Callable[[Any, str, BatchOptions], AnalysisOutput]
+    run: Callable[..., AnalysisOutput]
+    uses_results: bool = False
 
 
 ANALYSES: dict[str, Analysis] = {}
@@ -98,10 +103,13 @@ def _monte_carlo_applies(config: Any) -> bool:
     )
 
 
-def _run_monte_carlo(config: Any, file: str, options: BatchOptions) -> AnalysisOutput:
+def _run_monte_carlo(
+    config: Any, file: str, options: BatchOptions, results: dict[str, Any] | None = None
+) -> AnalysisOutput:
     """``dvatool sensitivity --monte-carlo``: ``[sensitivity] samples`` scattered designs of the
     first absorber's mode, seeded by ``[sensitivity] seed`` (figures ``yield``,
-    ``worst_case_attenuation_db[mode]`` = 1st percentile)."""
+    ``worst_case_attenuation_db[mode]`` = 1st percentile). The design and the rings are the
+    ``design`` and ``ring`` analyses' results where those ran."""
     from dvatool.criteria import figures_of
     from dvatool.design.run import run_design
     from dvatool.io.problems import ConfigError, Problem
@@ -110,14 +118,16 @@ def _run_monte_carlo(config: Any, file: str, options: BatchOptions) -> AnalysisO
     from dvatool.sensitivity.run import monte_carlo
 
     spec = config.sensitivity
+    done = results or {}
     try:
         if any(getattr(a, "ring", None) is not None for a in config.absorbers):
             from dvatool.materials.models import material_library
 
             # the realised ring (g G*(f, T)) at its design temperature, as dvatool sensitivity
-            study, _ = se.ring_study(config, material_library(config, []), file=file)
+            library = material_library(config, [])
+            study, _ = se.ring_study(config, library, file=file, rings=done.get("ring"))
         else:
-            design = run_design(config, file)
+            design = done.get("design") or run_design(config, file)
             study = se.make_study(design.model, design.station, design.absorbers)
         mc = monte_carlo(
             study,
@@ -135,7 +145,9 @@ def _run_monte_carlo(config: Any, file: str, options: BatchOptions) -> AnalysisO
 
 register_analysis(Analysis("design", _design_applies, _run_design))
 register_analysis(Analysis("ring", _ring_applies, _run_ring))
-register_analysis(Analysis("monte-carlo", _monte_carlo_applies, _run_monte_carlo))
+register_analysis(
+    Analysis("monte-carlo", _monte_carlo_applies, _run_monte_carlo, uses_results=True)
+)
 
 # --------------------------------------------------------------------------------------------
 # One config
@@ -216,7 +228,10 @@ def _evaluate(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
             return _error(job, [f"{job.file}: unknown analysis {analysis_name!r}"], name)
         try:
             with np.errstate(over="raise", divide="raise", invalid="raise"):
-                result = analysis.run(config, job.file, job.options)
+                if analysis.uses_results:
+                    result = analysis.run(config, job.file, job.options, results=results)
+                else:
+                    result = analysis.run(config, job.file, job.options)
         except ConfigError as exc:
             return _error(job, exc.lines(), name)
         except (ArithmeticError, np.linalg.LinAlgError) as exc:

@@ -120,7 +120,9 @@ class Analyses:
 
         def compute() -> Study:
             if has_rings(self.config):
-                return se.ring_study(self.config, self.materials(), file=self.file)[0]
+                return se.ring_study(
+                    self.config, self.materials(), file=self.file, rings=self.rings()
+                )[0]
             d = self.design()
             return se.make_study(d.model, d.station, d.absorbers)
 

@@ -200,12 +200,14 @@ def ring_study(
     mode: int | None = None,
     absorber: str | None = None,
     file: str = "<config>",
+    rings: Any = None,
 ) -> tuple[Study, Any]:
     """A study of the REALISED rings of a config with ``[absorbers.ring]`` sections.
 
-    The rings are sized by :func:`dvatool.ring.run.run_rings`; each ring absorber has the
-    ring's inertia and the spring ``g G*(f, T)`` of its elastomer, the others their designed
-    constant springs; the nominal point is the rings' design temperature.
+    The rings are sized by :func:`dvatool.ring.run.run_rings` (or given: ``rings``, the
+    ``RingResult`` of this config and library that ``dvatool ring`` computed already); each
+    ring absorber has the ring's inertia and the spring ``g G*(f, T)`` of its elastomer, the
+    others their designed constant springs; the nominal point is the rings' design temperature.
 
     Returns
     -------
@@ -225,7 +227,8 @@ def ring_study(
             "multi-ring absorbers is not available (study each ring count = 1, or use "
             "dvatool ring's temperature sweep)"
         )
-    rings = run_rings(config, library, file)
+    if rings is None:
+        rings = run_rings(config, library, file)
     absorbers = [m.absorber for m in rings.mounted]
     springs: list[RingSpring | None] = [None] * len(absorbers)
     for d in rings.designs:
