@@ -5,6 +5,11 @@ floors so that a change in the machine's load hits both alike; the median is rep
 its ratio to the floor:
 
 - floor of the commands that compute: ``python -c "import numpy, pydantic, typer, rich"``;
+- the floor of *using* them: ``USAGE_FLOOR``, a one-command typer app with ``dvatool
+  design``'s parameters (typer 0.29 builds a pydantic ``TypeAdapter`` for every parameter of
+  the command it runs) that validates a small pydantic model, computes with numpy and prints
+  JSON through rich - what any command of this stack costs before its own code; the
+  computing commands are given against both;
 - floor of ``--help`` / ``--version``: ``python -c "import typer, rich"`` (they must import
   neither pydantic nor numpy nor the config models; checked here too);
 - ``dvatool modes`` of the shaft-line metro wheelset (no scipy: checked);
@@ -60,6 +65,65 @@ f(np.zeros(3))
 """
 
 
+USAGE_FLOOR = """
+import enum, json, os, sys
+os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "1")  # as dvatool's main() does
+from pathlib import Path
+from typing import Annotated, Optional
+
+import numpy as np
+import pydantic
+import rich.console
+import typer
+
+
+class Fmt(str, enum.Enum):
+    table = "table"
+    json = "json"
+
+
+class Plot(str, enum.Enum):
+    png = "png"
+    svg = "svg"
+
+
+class Mode(pydantic.BaseModel):
+    model_config = pydantic.ConfigDict(extra="forbid")
+    frequency_hz: pydantic.PositiveFloat
+    damping_ratio: float = 0.01
+
+
+class Config(pydantic.BaseModel):
+    model_config = pydantic.ConfigDict(extra="forbid")
+    name: str = ""
+    modes: list[Mode]
+
+
+app = typer.Typer()
+
+
+@app.callback()
+def root() -> None:
+    pass
+
+
+@app.command()
+def design(
+    file: Annotated[Path, typer.Argument()],
+    format: Annotated[Fmt, typer.Option("--format", "-f")] = Fmt.table,
+    out: Annotated[Optional[Path], typer.Option("--out", "-o")] = None,
+    plot_format: Annotated[Plot, typer.Option("--plot-format")] = Plot.png,
+    strict: Annotated[bool, typer.Option("--strict")] = False,
+) -> None:
+    config = Config.model_validate({"name": str(file), "modes": [{"frequency_hz": 60.0}]})
+    f = np.array([m.frequency_hz for m in config.modes])
+    rich.console.Console().print_json(json.dumps({"f_hz": f.tolist()}))
+
+
+app()
+"""
+
+
 def once(cmd: list[str]) -> tuple[float, float]:
     t0 = time.perf_counter()
     out = subprocess.run(cmd, capture_output=True, text=True, check=False)
@@ -95,6 +159,7 @@ def main() -> None:
             "import numpy, pydantic, typer, rich",
         ],
         "floor: import typer, rich": [PY, "-c", "import typer, rich"],
+        "floor: using them (USAGE_FLOOR)": [PY, "-c", USAGE_FLOOR, "design", "x", "-f", "json"],
         "dvatool --help": [*DVATOOL, "--help"],
         "dvatool --version": [*DVATOOL, "--version"],
         "dvatool modes metro (shaft line)": [*DVATOOL, "modes", metro, "-f", "json"],
@@ -132,6 +197,7 @@ def main() -> None:
     med = {k: statistics.median(v) for k, v in times.items()}
     heavy = med["floor: import numpy, pydantic, typer, rich"]
     light = med["floor: import typer, rich"]
+    usage = med["floor: using them (USAGE_FLOOR)"]
     print(f"load average {os.getloadavg()[0]:.2f}; median of {runs} runs, interleaved")
     for name, t in med.items():
         ref = (
@@ -139,7 +205,10 @@ def main() -> None:
             if name in ("dvatool --help", "dvatool --version", "floor: import typer, rich")
             else heavy
         )
-        ratio = "" if name.startswith("floor") else f"  ({t / ref:4.2f} x its floor)"
+        ratio = "" if name.startswith("floor") else f"  ({t / ref:4.2f} x its floor"
+        if ref is heavy and not name.startswith("floor"):
+            ratio += f", {t / usage:4.2f} x the usage floor"
+        ratio += ")" if ratio else ""
         print(f"  {name:<44}: {t:6.3f} s{ratio}")
     print(
         "  --help imports:",

@@ -2,36 +2,44 @@
 
 Each command: load the config -> the feature's ``run`` -> with ``--out`` the feature's
 ``outputs`` (the files ``dvatool batch`` writes too) -> the report on stdout -> criteria.
+
+Start-up: :func:`main` registers only the command it was asked to run (its module, its
+parameters): typer turns every parameter of every registered command into a click parameter
+and a pydantic ``TypeAdapter``, and thirteen commands cost more than the whole design. Every
+other invocation (``--help``, ``--version``, no command, an unknown command, shell completion)
+registers them all; ``dvatool.cli.app``, as the tests and notebooks import it, has them all.
 """
 
 from __future__ import annotations
 
+import importlib
+import os
+import sys
+from typing import Any
+
 import typer
 
 from dvatool import __version__
-from dvatool.cli import batch as _batch
-from dvatool.cli import corrugation as _corrugation
-from dvatool.cli import design as _design
-from dvatool.cli import identify as _identify
-from dvatool.cli import materials as _materials
-from dvatool.cli import modes as _modes
-from dvatool.cli import place as _place
-from dvatool.cli import report as _report
-from dvatool.cli import ring as _ring
-from dvatool.cli import scale as _scale
-from dvatool.cli import schema as _schema
-from dvatool.cli import sensitivity as _sensitivity
-from dvatool.cli import simulate as _simulate
 from dvatool.cli.common import use_file_backend
 
-app = typer.Typer(
-    name="dvatool",
-    help="Torsional vibration absorbers for railway wheelsets against rutting corrugation.",
-    no_args_is_help=True,
-    add_completion=True,
-    pretty_exceptions_enable=False,
-    rich_markup_mode=None,
-)
+# command name -> module of dvatool.cli defining a function of that name, in --help order
+COMMANDS: dict[str, str] = {
+    "design": "design",
+    "modes": "modes",
+    "ring": "ring",
+    "materials": "materials",
+    "simulate": "simulate",
+    "sensitivity": "sensitivity",
+    "scale": "scale",
+    "corrugation": "corrugation",
+    "batch": "batch",
+    "place": "place",
+    "schema": "schema",
+    "identify": "identify",
+    "report": "report",
+}
+
+HELP = "Torsional vibration absorbers for railway wheelsets against rutting corrugation."
 
 
 def _version(value: bool) -> None:
@@ -40,7 +48,6 @@ def _version(value: bool) -> None:
         raise typer.Exit(0)
 
 
-@app.callback()
 def _root(
     version: bool = typer.Option(
         False, "--version", callback=_version, is_eager=True, help="Print the version."
@@ -50,20 +57,45 @@ def _root(
     use_file_backend()
 
 
-app.command()(_design.design)
-app.command()(_modes.modes)
-app.command()(_ring.ring)
-app.command()(_materials.materials)
-app.command()(_simulate.simulate)
-app.command()(_sensitivity.sensitivity)
-app.command()(_scale.scale)
-app.command()(_corrugation.corrugation)
-app.command()(_batch.batch)
-app.command()(_place.place)
-app.command()(_schema.schema)
-app.command()(_identify.identify)
-app.command()(_report.report)
+def make_app(names: list[str] | None = None) -> typer.Typer:
+    """The ``dvatool`` application with the commands ``names`` (None: all of them)."""
+    app = typer.Typer(
+        name="dvatool",
+        help=HELP,
+        no_args_is_help=True,
+        add_completion=True,
+        pretty_exceptions_enable=False,
+        rich_markup_mode=None,
+    )
+    app.callback()(_root)
+    for name in COMMANDS if names is None else names:
+        module = importlib.import_module(f"dvatool.cli.{COMMANDS[name]}")
+        app.command()(getattr(module, name))
+    return app
+
+
+def requested_command(argv: list[str]) -> str | None:
+    """The command an argument list runs, when it runs one (the first argument, a command
+    name); None for ``--help``, ``--version``, nothing, an unknown word, and shell completion
+    (its environment variable is set)."""
+    if any(k.startswith("_DVATOOL_COMPLETE") for k in os.environ):
+        return None
+    if argv and argv[0] in COMMANDS:
+        return argv[0]
+    return None
+
+
+def __getattr__(name: str) -> Any:
+    if name == "app":  # the whole application, built on first use
+        app = make_app()
+        globals()["app"] = app
+        return app
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def main() -> None:
-    app()
+    # no pydantic plugin instruments dvatool's config models; looking for one (an entry-point
+    # scan of every installed distribution) is a tenth of `dvatool design`'s start-up
+    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "1")
+    command = requested_command(sys.argv[1:])
+    make_app(None if command is None else [command])(prog_name="dvatool")

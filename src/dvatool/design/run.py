@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -23,11 +24,13 @@ from dvatool.design.absorber import (
     stations_of,
     worst_station,
 )
-from dvatool.design.optimise import Goal, optimise_absorbers
 from dvatool.design.schema import OPTIMISING_METHODS
 from dvatool.io.problems import ConfigError, Problem
 from dvatool.model.schema import config_stations, default_response_station
 from dvatool.model.wheelset import TWO_PI, Shaft, TorsionModel, modal_model, shaft_line_model
+
+if TYPE_CHECKING:  # the optimisers are imported when an absorber is optimised
+    from dvatool.design.optimise import Goal
 
 NODE_TOLERANCE = 1e-3  # |phi(d)| / max |phi| below which a station is a node
 NEAR_NODE = 0.2  # below which the absorber needs a very large inertia: warn
@@ -169,6 +172,8 @@ def design_goals(config: Config) -> list[Goal | None]:
         if spec.method not in OPTIMISING_METHODS:
             goals.append(None)
             continue
+        from dvatool.design.optimise import Goal
+
         goals.append(
             Goal(
                 method=spec.method,
@@ -190,6 +195,8 @@ def optimise(
     """Optimise the equal-peak designs on the full model (:mod:`dvatool.design.optimise`); a search
     that does not converge adds a warning (and ``converged: false`` in the absorber's record).
     """
+    from dvatool.design.optimise import optimise_absorbers
+
     designs = optimise_absorbers(
         model, absorbers, response_stations(config), goals, joint=config.design.joint
     )

@@ -164,7 +164,7 @@ Fraction = Annotated[float, BeforeValidator(as_fraction), _bounds(minimum=0, max
 class Section(BaseModel):
     """Base of every table in the file: unknown keys are errors."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, defer_build=True)
 
 
 def range_problems(path: str, pair: tuple[float, float] | None, what: str) -> list[Problem]:

@@ -85,6 +85,12 @@ def _residual(z, k, shaker, u, p):
         u[c] = p.input_scale[c] * (f - lin)
 
 
+def _store(out, row, z):
+    """``out[row, :] = z`` as a loop (numba compiles a slice assignment ~1.7 s slower)."""
+    for i in range(z.shape[0]):
+        out[row, i] = z[i]
+
+
 def _run(z, shaker, stride, out, phi, p1, p2, p):
     """Advance ``z`` over ``len(shaker) - 1`` steps, storing every ``stride``-th state in ``out``.
 
@@ -96,7 +102,7 @@ def _run(z, shaker, stride, out, phi, p1, p2, p):
     u0 = np.zeros(n_c)
     u1 = np.zeros(n_c)
     row = 0
-    out[0, :] = z
+    _store(out, 0, z)
     for k in range(n_steps):
         _residual(z, k, shaker, u0, p)
         a = phi @ z + p1 @ u0
@@ -104,13 +110,14 @@ def _run(z, shaker, stride, out, phi, p1, p2, p):
         z = a + p2 @ (u1 - u0)
         if (k + 1) % stride == 0:
             row += 1
-            out[row, :] = z
+            _store(out, row, z)
     return z
 
 
 if HAVE_NUMBA:  # pragma: no branch
     _table_force = numba.njit(cache=True)(_table_force)
     _residual = numba.njit(cache=True)(_residual)
+    _store = numba.njit(cache=True)(_store)
     _run = numba.njit(cache=True)(_run)
 
 

@@ -1,0 +1,73 @@
+"""Start-up of the command line: ``main()`` registers only the command it runs (issue 18).
+
+The command run alone must behave as in the whole application (same output, same exit code,
+same help); everything that is not one command (``--help``, an unknown word, completion) gets
+every command.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from dvatool.cli import COMMANDS, make_app, requested_command
+
+BENCH = Path(__file__).resolve().parents[2] / "configs" / "ltn_inrets_bench.toml"
+
+
+@pytest.mark.parametrize(
+    ("argv", "expected"),
+    [
+        (["design", "x.toml"], "design"),
+        (["batch", "configs", "--report"], "batch"),
+        (["--help"], None),
+        (["--version"], None),
+        ([], None),
+        (["desing", "x.toml"], None),  # a typo: the whole app, so that click suggests
+        (["-f", "design"], None),
+    ],
+)
+def test_requested_command(argv, expected):
+    assert requested_command(argv) == expected
+
+
+def test_requested_command_under_completion(monkeypatch):
+    monkeypatch.setenv("_DVATOOL_COMPLETE", "complete_bash")
+    assert requested_command(["design", "x"]) is None
+
+
+def test_one_command_app_is_the_whole_app_for_that_command():
+    runner = CliRunner()
+    args = ["design", str(BENCH), "-f", "json"]
+    alone = runner.invoke(make_app(["design"]), args)
+    whole = runner.invoke(make_app(), args)
+    assert alone.exit_code == whole.exit_code == 0
+    assert alone.stdout == whole.stdout
+    help_alone = runner.invoke(make_app(["design"]), ["design", "--help"])
+    help_whole = runner.invoke(make_app(), ["design", "--help"])
+    assert help_alone.stdout == help_whole.stdout
+
+
+def test_every_command_is_registered_in_the_whole_app():
+    res = CliRunner().invoke(make_app(), ["--help"])
+    assert res.exit_code == 0
+    for name in COMMANDS:
+        assert name in res.stdout
+
+
+def test_installed_command_imports_only_its_own_module():
+    code = (
+        "import sys; from dvatool.cli import main; "
+        f"sys.argv = ['dvatool', 'design', {str(BENCH)!r}, '-f', 'json']\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "print(sorted(m for m in sys.modules if m.startswith('dvatool.cli.')), file=sys.stderr)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    loaded = out.stderr.strip().splitlines()[-1]
+    assert "dvatool.cli.design" in loaded
+    for other in ("batch", "simulate", "report", "sensitivity"):
+        assert f"dvatool.cli.{other}'" not in loaded
