@@ -7,9 +7,12 @@ its ``report.html``. Built from the batch records only (no analysis is run here)
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
+
+from markupsafe import Markup, escape
 
 from dvatool.io.files import atomic_write_text
 from dvatool.report.outputs import REPORT_FILE
@@ -86,6 +89,13 @@ def index_rows(result: BatchResult) -> tuple[list[str], list[IndexRow]]:
     return names, rows
 
 
+def breakable(name: str) -> Markup:
+    """A figure name for a column header, escaped, that may wrap after ``_`` and before
+    ``[`` (``worst_case_attenuation_db[1]``) rather than inside a word."""
+    parts = re.split(r"(?<=_)|(?=\[)", name)
+    return Markup("<wbr>").join(escape(p) for p in parts if p)
+
+
 def index_html(result: BatchResult, *, command: str = "") -> str:
     from dvatool.report.build import environment, versions
 
@@ -95,7 +105,7 @@ def index_html(result: BatchResult, *, command: str = "") -> str:
         environment()
         .get_template("index.html.j2")
         .render(
-            figures=names,
+            figures=[breakable(n) for n in names],
             rows=rows,
             counts=counts,
             status="interrupted" if result.interrupted else result.status,
