@@ -1,9 +1,9 @@
 """Benchmark of `dvatool simulate`: the 20 s rig sweep without and with the absorber.
 
-Prints the wall time, steps per second and real-time factor of the ETD2RK integrator (numba
-kernel if installed), and, on a 0.2 s window, the same kernel run as plain Python and scipy's
-solve_ivp (Radau, rtol 1e-7, analytic Jacobian) for comparison. Timings are noisy: the machine's
-two cores are shared with other jobs.
+Prints, for each implementation of the ETD2RK loop installed (the C kernel built at install,
+numba), the wall time, steps per second and real-time factor of the two 20 s sweeps; then, on a
+0.2 s window, the same loop as plain Python and scipy's solve_ivp (Radau, rtol 1e-7, analytic
+Jacobian) for comparison. Timings are noisy: the machine's two cores are shared with other jobs.
 
     python benchmarks/bench_simulate.py [configs/ltn_inrets_rig.toml]
 """
@@ -23,60 +23,58 @@ import numpy as np
 
 
 def main(path: str) -> None:
-
     from dvatool.config import load_config
     from dvatool.simulate import kernel as simulate_kernel
     from dvatool.simulate.model import Dwell
     from dvatool.simulate.run import rig_setup, run_cases, simulation
 
     setup = rig_setup(load_config(path), path)
-    warm = simulation(setup, with_absorbers=True)
-    warm.run(Dwell(1.0, 200.0, 0.01))  # compile (or load the numba cache) outside the timing
-    t0 = time.perf_counter()
-    cases = run_cases(setup, "both")
-    wall = time.perf_counter() - t0
-    steps = sum(c.history.steps for c in cases)
-    simulated = sum(float(c.history.time[-1]) for c in cases)
-    kernel = "numba" if simulate_kernel.HAVE_NUMBA else "plain Python (numba not installed)"
-    print(f"kernel: {kernel}")
-    print(f"20 s sweep without + with absorber: {wall:.2f} s wall, {steps} steps")
-    print(f"  steps per second: {steps / wall:,.0f}")
-    print(f"  real-time factor (simulated / wall): {simulated / wall:.1f}")
-    print(f"  peak ratio without/with: {cases[0].peak / cases[1].peak:.3f}")
+    installed = simulate_kernel.KERNEL
+    kernels = [k for k in ("c", "numba") if k != "c" or simulate_kernel._ckernel is not None]
+    if not simulate_kernel.HAVE_NUMBA:
+        kernels = [k for k in kernels if k != "numba"]
+    print(f"installed kernel (dvatool simulate uses it): {installed}")
+    sweep_wall = {}
+    for kernel in kernels:
+        simulate_kernel.KERNEL = kernel
+        simulation(setup, with_absorbers=True).run(Dwell(1.0, 200.0, 0.01))  # compile / load
+        t0 = time.perf_counter()
+        cases = run_cases(setup, "both")
+        wall = time.perf_counter() - t0
+        sweep_wall[kernel] = wall
+        steps = sum(c.history.steps for c in cases)
+        simulated = sum(float(c.history.time[-1]) for c in cases)
+        print(f"20 s sweep without + with absorber, {kernel} kernel: {wall:.2f} s, {steps} steps")
+        print(f"  steps per second: {steps / wall:,.0f}")
+        print(f"  real-time factor (simulated / wall): {simulated / wall:.1f}")
+        print(f"  peak ratio without/with: {cases[0].peak / cases[1].peak:.6f}")
+    simulate_kernel.KERNEL = installed
+    if len(sweep_wall) == 2:
+        print(f"  C kernel / numba kernel: x{sweep_wall['numba'] / sweep_wall['c']:.2f} faster")
 
     ex = Dwell(40.0, 234.49, 0.2)
     sim = simulation(setup, with_absorbers=True)
-    t0 = time.perf_counter()
-    hist = sim.run(ex)
-    t_etd = time.perf_counter() - t0
-    plain = getattr(simulate_kernel._run, "py_func", None)
-    t_plain = float("nan")
-    if plain is not None:
-        original = simulate_kernel._run
-        simulate_kernel._run = plain
-        simulate_kernel._residual = simulate_kernel._residual.py_func
-        simulate_kernel._table_force = simulate_kernel._table_force.py_func
-        try:
-            t0 = time.perf_counter()
-            sim.run(ex)
-            t_plain = time.perf_counter() - t0
-        finally:
-            simulate_kernel._run = original
+    print("0.2 s window at 234.49 Hz, absorber on (each includes ~70 ms of set-up: matrix")
+    print("exponential, creep table):")
+    timed = {}
+    for kernel in [*kernels, "python"]:
+        t0 = time.perf_counter()
+        hist = sim.run(ex, kernel=kernel)
+        timed[kernel] = time.perf_counter() - t0
+        print(f"  ETD2RK, {kernel:6s} loop: {timed[kernel] * 1e3:7.1f} ms")
+    print(
+        f"  plain Python would take ~{timed['python'] / hist.steps * steps:.0f} s for the two "
+        "20 s sweeps"
+    )
     t0 = time.perf_counter()
     ref_y = sim.radau_reference(ex, hist.time)
     t_radau = time.perf_counter() - t0
     n = sim.rig.n_dof
     vel = ref_y[n : 2 * n].T @ sim.rig.contact_map.T
     err = float(np.max(np.abs(hist.wheel_velocity - vel)) / np.max(np.abs(vel)))
-    print("0.2 s window at 234.49 Hz, absorber on:")
-    print(f"  ETD2RK ({kernel}): {t_etd * 1e3:.1f} ms")
+    best = min(timed[k] for k in kernels) if kernels else timed["python"]
     print(
-        f"  same kernel as plain Python: {t_plain * 1e3:.0f} ms (ratio {t_plain / t_etd:.1f}x; "
-        f"both include ~70 ms set-up: matrix exponential, creep table); plain Python would "
-        f"take ~{t_plain / hist.steps * steps:.0f} s for the two 20 s sweeps"
-    )
-    print(
-        f"  solve_ivp Radau: {t_radau * 1e3:.0f} ms (ratio {t_radau / t_etd:.0f}x), "
+        f"  solve_ivp Radau: {t_radau * 1e3:.0f} ms (x{t_radau / best:.0f} the fastest loop), "
         f"ETD2RK vs Radau: {100 * err:.3f} % of peak"
     )
 

@@ -15,9 +15,11 @@ its ratio to the floor:
 - ``dvatool modes`` of the shaft-line metro wheelset (no scipy: checked);
 - ``dvatool design configs/ltn_inrets_bench.toml --format json`` (target: within 1.3x);
 - ``dvatool sensitivity configs/ltn_inrets_bench.toml -p inertia --format json``;
-- the simulate kernel's warm start-up (import + first call of the cached numba kernel on a
-  tiny problem) against numba's own floor (``import numba`` + first call of a trivial cached
-  function), wall time and peak memory over a bare ``python -c pass``.
+- the simulate kernel's warm start-up (import + first call on a tiny problem), wall time and
+  peak memory over a bare ``python -c pass``: the C kernel (built at install) against
+  ``import numpy``, and the numba kernel (its fallback, cached) against numba's own floor
+  (``import numba`` + first call of a trivial cached function); and the numba kernel's first
+  run (compilation into an empty cache).
 
     python benchmarks/bench_startup.py [--runs 9]
 """
@@ -46,6 +48,7 @@ RSS = (
 )
 
 KERNEL = """
+import sys
 import numpy as np
 from dvatool.simulate.integrate import KernelParams
 from dvatool.simulate.kernel import run_steps
@@ -54,7 +57,7 @@ v = np.zeros(nc)
 p = KernelParams(np.zeros((nc, nz)), v, v + 1, 5.0, v + 1, v, 0.0, 0.01, v, v + 1,
                  np.zeros((nc, 3, 5)), np.zeros((nc, 3, 5)), v, v, v + 1)
 run_steps(np.zeros(nz), np.zeros(11), 1, np.zeros((11, nz)), np.eye(nz), np.zeros((nz, nc)),
-          np.zeros((nz, nc)), p)
+          np.zeros((nz, nc)), p, kernel=sys.argv[1])
 """
 NUMBA_FLOOR = """
 import numba, numpy as np
@@ -176,23 +179,41 @@ def main() -> None:
     }
     with tempfile.TemporaryDirectory() as cache:
         env_cache = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        kernel = [PY, "-c", KERNEL + "\n" + RSS]
+        # asked in a child: the peak RSS a child reports starts from its parent's at fork, so
+        # this process must stay as small as a bare interpreter (no numpy, no dvatool)
+        has_c = (
+            subprocess.run(
+                [PY, "-c", "import dvatool.simulate._ckernel"], capture_output=True
+            ).returncode
+            == 0
+        )
+        kernels = {
+            k: [PY, "-c", KERNEL + "\n" + RSS, k] for k in ("c", "numba") if has_c or k != "c"
+        }
+        numpy_floor = [PY, "-c", "import numpy\n" + RSS]
         script = Path(cache) / "numba_floor.py"  # numba caches only functions from files
         script.write_text(NUMBA_FLOOR + "\n" + RSS + "\n")
         floor = [PY, str(script)]
         subprocess.run(floor, env=env_cache, capture_output=True, check=True)  # compiles
         bare = [PY, "-c", RSS]
         t0 = time.perf_counter()
-        subprocess.run(kernel, env=env_cache, capture_output=True, check=True)  # compiles
-        cold = time.perf_counter() - t0
+        subprocess.run(kernels["numba"], env=env_cache, capture_output=True, check=True)
+        cold = time.perf_counter() - t0  # the numba kernel's compilation
         times: dict[str, list[float]] = {k: [] for k in cases}
-        sim: dict[str, list[tuple[float, float]]] = {"kernel": [], "numba": [], "bare": []}
+        sim: dict[str, list[tuple[float, float]]] = {
+            **{k: [] for k in kernels},
+            "numba floor": [],
+            "numpy": [],
+            "bare": [],
+        }
         os.environ["NUMBA_CACHE_DIR"] = cache
         for _ in range(runs):
             for name, cmd in cases.items():
                 times[name].append(once(cmd)[0])
-            sim["kernel"].append(once(kernel))
-            sim["numba"].append(once(floor))
+            for k, cmd in kernels.items():
+                sim[k].append(once(cmd))
+            sim["numba floor"].append(once(floor))
+            sim["numpy"].append(once(numpy_floor))
             sim["bare"].append(once(bare))
     med = {k: statistics.median(v) for k, v in times.items()}
     heavy = med["floor: import numpy, pydantic, typer, rich"]
@@ -216,16 +237,23 @@ def main() -> None:
         or "none of numpy, pydantic, dvatool.config",
     )
     print("  modes imports scipy:", bool(imported(["modes", metro, "-f", "json"], ("scipy",))))
-    k_t = statistics.median(t for t, _ in sim["kernel"])
-    n_t = statistics.median(t for t, _ in sim["numba"])
     b_t = statistics.median(t for t, _ in sim["bare"])
-    k_m = statistics.median(m for _, m in sim["kernel"])
-    n_m = statistics.median(m for _, m in sim["numba"])
     b_m = statistics.median(m for _, m in sim["bare"])
-    print("simulate kernel (numba), over a bare python process:")
-    print(f"  first run (compile, empty cache)   : {cold:6.2f} s")
-    print(f"  warm start-up                      : {k_t - b_t:6.3f} s, {k_m - b_m:6.1f} MB")
-    print(f"  numba's floor (trivial cached fn)  : {n_t - b_t:6.3f} s, {n_m - b_m:6.1f} MB")
+
+    def over_bare(name: str) -> str:
+        t = statistics.median(t for t, _ in sim[name]) - b_t
+        m = statistics.median(m for _, m in sim[name]) - b_m
+        return f"{t:6.3f} s, {m:6.1f} MB"
+
+    print("simulate kernel, warm start-up over a bare python process:")
+    if "c" in sim:
+        print(f"  C kernel (dvatool.simulate._ckernel) : {over_bare('c')}")
+        print(f"  import numpy                         : {over_bare('numpy')}")
+    else:
+        print("  C kernel                             : not built in this install")
+    print(f"  numba kernel (cached)                : {over_bare('numba')}")
+    print(f"  numba's floor (trivial cached fn)    : {over_bare('numba floor')}")
+    print(f"  numba kernel's first run (compile)   : {cold:6.2f} s")
 
 
 if __name__ == "__main__":

@@ -66,7 +66,7 @@ def simulate(
     frequency at which the creepage peaks. --out DIR writes simulate.json, CSV tables, the time
     histories (npz or csv, docs/simulate.md) and the Figure 15 analogues (PNG).
     """
-    from dvatool.simulate.kernel import HAVE_NUMBA
+    from dvatool.simulate.kernel import KERNEL
     from dvatool.simulate.report import SimulateReport
     from dvatool.simulate.run import rig_setup, run_cases
 
@@ -81,8 +81,11 @@ def simulate(
             fail_input([f"{file}: absorbers: --absorbers on needs at least one [[absorbers]]"])
         warn(f"{file}: no [[absorbers]]: running without absorber only")
         absorbers = AbsorberCases.off
-    if not HAVE_NUMBA:
-        warn("numba is not importable: using the slow pure-Python loop (pip install numba)")
+    if KERNEL == "python":
+        warn(
+            "the C kernel is not built and numba is not importable: using the slow "
+            "pure-Python loop (pip install numba, or reinstall dvatool with a C compiler)"
+        )
     show = sys.stderr.isatty() if progress is None else progress
     start = time.perf_counter()
     if show:

@@ -72,7 +72,7 @@ class CreepTable:
         """Vectorised version of the kernel's interpolation (for checks). [N]"""
         from dvatool.simulate.kernel import _table_force
 
-        fun = getattr(_table_force, "py_func", _table_force)
+        fun = _table_force
         nu, load = np.broadcast_arrays(np.asarray(nu, float), np.asarray(load, float))
         return np.array(
             [
@@ -183,8 +183,13 @@ class Simulation:
         initial_state: np.ndarray | None = None,
         progress: Callable[[float], None] | None = None,
         chunk_steps: int = 20000,
+        kernel: str | None = None,
     ) -> TimeHistory:
-        """Integrate from the steady state (or ``initial_state``) over ``duration`` seconds."""
+        """Integrate from the steady state (or ``initial_state``) over ``duration`` seconds.
+
+        ``kernel``: the loop's implementation, ``"c"``, ``"numba"`` or ``"python"``
+        (:func:`dvatool.simulate.kernel.run_steps`; None: the fastest one installed).
+        """
         from dvatool.simulate.kernel import run_steps
 
         h = self.time_step
@@ -225,7 +230,9 @@ class Simulation:
         while k < n_steps:
             m = min(chunk, n_steps - k)
             buf = np.empty((m // output_stride + 1, nz))
-            z = run_steps(z, shaker[k : k + m + 1], output_stride, buf, phi, p1, p2, params)
+            z = run_steps(
+                z, shaker[k : k + m + 1], output_stride, buf, phi, p1, p2, params, kernel=kernel
+            )
             if row == 0:
                 out[0] = buf[0]
             out[row + 1 : row + 1 + m // output_stride] = buf[1:]

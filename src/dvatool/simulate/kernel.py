@@ -10,23 +10,45 @@ with ``Phi = exp(L h)``, ``P1 = h phi_1(L h) P``, ``P2 = h phi_2(L h) P`` comput
 part (modes, absorbers, creep linearised at the operating point) is integrated exactly; only the
 creep law's departure from its linearisation, ``u``, is approximated (second order in h).
 
-The creep law is read from a table (cubic Hermite in creepage, linear in normal load) so that
-numba can compile the kernel. numba is a dependency of dvatool (pyproject.toml); where it cannot
-be imported (a platform without a numba build, say) the same functions run uncompiled, as plain
-Python over numpy arrays: the same scheme, much slower (``dvatool simulate`` warns).
+The creep law is read from a table (cubic Hermite in creepage, linear in normal load), so the
+loop is a few array reads and multiply-adds per step. There are three implementations of this
+one loop; the first one available is used (:data:`KERNEL`):
+
+``"c"``
+    :mod:`dvatool.simulate._ckernel`, the loop below written in C (``_ckernel.c``), built at
+    install time when a C compiler is there (``setup.py``, optional): nothing to compile at run
+    time and nothing to import but the module itself (no numba).
+``"numba"``
+    the functions of this module compiled by numba (a dependency) on first use and cached next
+    to the module; numba is imported only on this path.
+``"python"``
+    the same functions uncompiled, plain Python over numpy arrays: the same scheme, ~30x
+    slower (``dvatool simulate`` warns).
+
+The three agree to round-off (tests/identities/test_simulate_kernels.py): the C loop sums the
+matrix-vector products in index order, numba through BLAS.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
-try:  # numba is a dependency; the uncompiled fallback is for where it cannot be imported
-    import numba
+try:  # built at install time where a C compiler is there (setup.py)
+    from dvatool.simulate import _ckernel
+except ImportError:  # pragma: no cover - depends on the install
+    _ckernel = None
 
-    HAVE_NUMBA = True
-except ImportError:  # pragma: no cover - depends on the environment
-    numba = None
-    HAVE_NUMBA = False
+
+def _numba_available() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("numba") is not None
+
+
+KERNEL = "c" if _ckernel is not None else ("numba" if _numba_available() else "python")
+HAVE_NUMBA = _numba_available()
 
 
 def _table_force(nu, load, nu0, dnu, load0, dload, force, slope):
@@ -114,13 +136,74 @@ def _run(z, shaker, stride, out, phi, p1, p2, p):
     return z
 
 
-if HAVE_NUMBA:  # pragma: no branch
-    _table_force = numba.njit(cache=True)(_table_force)
-    _residual = numba.njit(cache=True)(_residual)
-    _store = numba.njit(cache=True)(_store)
-    _run = numba.njit(cache=True)(_run)
+_COMPILED: dict[str, Any] = {}
 
 
-def run_steps(z, shaker, stride, out, phi, p1, p2, params):
-    """Compiled (numba) or plain ETD2RK loop; see :func:`_run`."""
-    return _run(z, shaker, stride, out, phi, p1, p2, params)
+def compiled_run(kernel: str = "numba") -> Any:
+    """The loop :func:`_run` compiled by numba (``kernel="numba"``: numba imported and the
+    loop compiled on the first call, or loaded from its on-disk cache) or plain (``"python"``).
+
+    The compiled loop and its callees live in a namespace of their own, so that this module's
+    functions stay plain Python (the ``"python"`` kernel, and the checks that call them)."""
+    if kernel == "python":
+        return _run
+    if "run" not in _COMPILED:
+        import types
+
+        import numba
+
+        jit = numba.njit(cache=True)
+        space = dict(globals())
+        for fun in (_table_force, _residual, _store, _run):
+            space[fun.__name__] = jit(types.FunctionType(fun.__code__, space, fun.__name__))
+        _COMPILED["run"] = space["_run"]
+    return _COMPILED["run"]
+
+
+def run_steps(z, shaker, stride, out, phi, p1, p2, params, *, kernel: str | None = None):
+    """Advance ``z`` over ``len(shaker) - 1`` ETD2RK steps (see :func:`_run`), every
+    ``stride``-th state into ``out`` (row 0 = ``z``); returns the final state.
+
+    ``kernel``: ``"c"``, ``"numba"`` or ``"python"`` (None: :data:`KERNEL`, the fastest one
+    there is).
+    """
+    kernel = KERNEL if kernel is None else kernel
+    if kernel != "c":
+        return compiled_run(kernel)(z, shaker, stride, out, phi, p1, p2, params)
+    if _ckernel is None:
+        raise RuntimeError("the C kernel (dvatool.simulate._ckernel) is not built")
+    if out.dtype != np.float64 or not out.flags.c_contiguous or not out.flags.writeable:
+        raise ValueError("out: a writable C-contiguous float64 array is needed")
+
+    def f8(a: Any) -> np.ndarray:
+        return np.ascontiguousarray(a, dtype=np.float64)
+
+    p = params
+    z = f8(z)
+    z_out = np.empty_like(z)
+    _ckernel.run(
+        z,
+        f8(shaker),
+        int(stride),
+        out,
+        f8(phi),
+        f8(p1),
+        f8(p2),
+        z_out,
+        f8(p.velocity_map),
+        f8(p.creepage),
+        f8(p.radius),
+        float(p.speed),
+        f8(p.load),
+        f8(p.shaker_gain),
+        f8(p.load0),
+        float(p.nu0),
+        f8(p.dload),
+        float(p.dnu),
+        f8(p.force),
+        f8(p.slope),
+        f8(p.force_ss),
+        f8(p.beta),
+        f8(p.input_scale),
+    )
+    return z_out

@@ -1,0 +1,20 @@
+"""The optional C extension of dvatool (everything else is in pyproject.toml).
+
+``dvatool.simulate._ckernel`` is the ETD2RK time loop of ``dvatool simulate`` in C. It is
+optional: where no C compiler is there, the install goes on without it and the loop runs under
+numba (a dependency), which costs a one-off compilation and ~0.5 s of start-up per run
+(README: Dependencies).
+"""
+
+from setuptools import Extension, setup
+
+setup(
+    ext_modules=[
+        Extension(
+            "dvatool.simulate._ckernel",
+            ["src/dvatool/simulate/_ckernel.c"],
+            extra_compile_args=["-O2", "-std=c99", "-fno-fast-math"],
+            optional=True,
+        )
+    ]
+)
