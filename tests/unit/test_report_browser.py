@@ -43,7 +43,7 @@ def browser():
 @pytest.fixture(scope="module")
 def batch_out(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("in")
-    for name in ("ltn_inrets_bench.toml", "ltn_inrets_bench_ring.toml"):
+    for name in ("ltn_inrets_bench.toml", "ltn_inrets_bench_ring.toml", "ltn_inrets_rig.toml"):
         (root / name).write_text((CONFIGS / name).read_text())
     out = tmp_path_factory.mktemp("b") / "out"
     res = run("batch", root, "--out", out, "--report", "--jobs", 1)
@@ -66,14 +66,17 @@ def not_blank(png: bytes) -> tuple[float, float]:
     return float(np.mean(grey < 0.98)), float(np.std(grey))
 
 
-@pytest.mark.parametrize("config", ["ltn_inrets_bench", "ltn_inrets_bench_ring"])
+@pytest.mark.parametrize("config", ["ltn_inrets_bench", "ltn_inrets_bench_ring", "ltn_inrets_rig"])
 def test_report_renders_cleanly(browser, batch_out: Path, config: str) -> None:
     import json
 
     page = batch_out / config / "report.html"
     browser.open(page)
     assert browser.console_errors() == []
-    assert browser.requests() == [page.resolve().as_uri()]
+    # the page itself, and nothing over a network: a data: URI is an image inlined in an SVG
+    # (the rig's spectrogram mesh, a colour bar), not a resource fetched from anywhere
+    inline = [u for u in browser.requests() if u.startswith("data:image/png;base64,")]
+    assert [u for u in browser.requests() if u not in inline] == [page.resolve().as_uri()]
     sizes = json.loads(browser.evaluate(SVG_SIZES))
     figures = page.read_text().count("<figure ")
     assert len(sizes) == figures >= 3
@@ -89,7 +92,7 @@ def test_index_links_resolve(browser, batch_out: Path) -> None:
     browser.open(index)
     assert browser.console_errors() == []
     links = json.loads(browser.evaluate("JSON.stringify([...document.links].map(a => a.href))"))
-    assert len(links) == 2
+    assert len(links) == 3
     for link in links:
         assert link.startswith("file://") and link.endswith("/report.html")
         browser.open(Path(link.removeprefix("file://")))

@@ -19,6 +19,7 @@ BENCH = CONFIGS / "ltn_inrets_bench.toml"
 RING = CONFIGS / "ltn_inrets_bench_ring.toml"
 CURVE = CONFIGS / "metro_curve.toml"
 OPTIMISED = CONFIGS / "ltn_inrets_bench_optimised.toml"
+RIG = CONFIGS / "ltn_inrets_rig.toml"
 
 
 def run(*args: object):
@@ -53,6 +54,16 @@ def curve_html(tmp_path_factory: pytest.TempPathFactory) -> str:
 
 
 @pytest.fixture(scope="module")
+def rig_html(tmp_path_factory: pytest.TempPathFactory) -> str:
+    return write_report(RIG, tmp_path_factory.mktemp("rig"))
+
+
+@pytest.fixture(scope="module")
+def rig(rig_html: str) -> ParsedPage:
+    return parse(rig_html)
+
+
+@pytest.fixture(scope="module")
 def bench(bench_html: str) -> ParsedPage:
     return parse(bench_html)
 
@@ -72,9 +83,10 @@ def curve(curve_html: str) -> ParsedPage:
 # --------------------------------------------------------------------------------------------
 
 EXTERNAL = re.compile(r"^\s*([a-z][a-z0-9+.-]*:|//)", re.I)
+INLINE_IMAGE = re.compile(r"^data:image/png;base64,[A-Za-z0-9+/=\s]+$")
 
 
-@pytest.mark.parametrize("page", ["bench", "ring", "curve"])
+@pytest.mark.parametrize("page", ["bench", "ring", "curve", "rig"])
 def test_self_contained_no_script_no_external_url(page: str, request) -> None:
     html = request.getfixturevalue(f"{page}_html")
     parsed = request.getfixturevalue(page)
@@ -84,14 +96,17 @@ def test_self_contained_no_script_no_external_url(page: str, request) -> None:
     for tag, attrs in parsed.tags:
         for key in ("src", "href", "xlink:href", "action", "data"):
             value = attrs.get(key)
-            if value is not None:
-                assert value.startswith("#") and not EXTERNAL.match(value), (tag, key, value)
+            if value is None:
+                continue
+            if tag == "image" and INLINE_IMAGE.match(value):
+                continue  # a raster inlined in an SVG figure (the rig's spectrogram mesh)
+            assert value.startswith("#") and not EXTERNAL.match(value), (tag, key, value[:80])
         assert not any(k.startswith("on") for k in attrs), (tag, attrs)
     style = html[html.index("<style>") : html.index("</style>")]
     assert "url(" not in style and "@import" not in style
 
 
-@pytest.mark.parametrize("page", ["bench", "ring", "curve"])
+@pytest.mark.parametrize("page", ["bench", "ring", "curve", "rig"])
 def test_figures_titled_tables_headed_ids_unique(page: str, request) -> None:
     parsed: ParsedPage = request.getfixturevalue(page)
     assert parsed.figures, "a report without figures"
@@ -109,7 +124,8 @@ def test_figures_titled_tables_headed_ids_unique(page: str, request) -> None:
     ids = [a["id"] for _, a in parsed.tags if "id" in a]
     assert len(ids) == len(set(ids)), "duplicate ids in the page"
     refs = [a.get("xlink:href") or a.get("href") for _, a in parsed.tags]
-    assert all(r[1:] in set(ids) for r in refs if r), "a link to an id that is not there"
+    inline = [r for r in refs if r and INLINE_IMAGE.match(r)]  # rasters, not links
+    assert all(r[1:] in set(ids) for r in refs if r and r not in inline), "a link to no id"
 
 
 def test_sections_of_each_config(bench: ParsedPage, ring: ParsedPage, curve: ParsedPage) -> None:
@@ -218,6 +234,23 @@ def test_corrugation_numbers_equal_dvatool_corrugation_json(curve: ParsedPage) -
     months = js["grinding_interval_months"]
     assert f"{months['without']:.3g} months between grindings without absorbers" in caption
     assert f"{months['with']:.3g} with" in caption
+
+
+def test_simulate_numbers_equal_dvatool_simulate_json(rig: ParsedPage) -> None:
+    js = command_json("simulate", RIG)
+    sections = [a["id"] for t, a in rig.tags if t == "section"]
+    assert "simulate" in sections
+    rows = {r["quantity"]: r["value"] for r in rig.tables["simulate-summary"].records()}
+    assert rows["peak ratio without/with"] == f"{js['peak_ratio']:.4g}"
+    assert rows["limit-cycle area ratio without/with"] == f"{js['limit_cycle_area_ratio']:.4g}"
+    assert rows["creepage peak frequency [Hz]"] == f"{js['creepage_peak_frequency_hz']:.4g}"
+    cases = rig.tables["simulate-cases"].records()
+    assert [c["velocity peak [(rad/s)/Hz]"] for c in cases] == [
+        f"{c['peak']:.5g}" for c in js["cases"]
+    ]
+    ids = {f.id for f in rig.figures}
+    assert {"fig-simulate-spectrogram", "fig-simulate-phase-plane"} <= ids
+    assert "fig-simulate-velocity-spectrum" in ids
 
 
 # --------------------------------------------------------------------------------------------

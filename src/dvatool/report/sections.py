@@ -420,6 +420,65 @@ def _placement(analyses: Analyses) -> list[Block]:
     ]
 
 
+def _simulate_applies(config: Config) -> bool:
+    return getattr(config, "rig", None) is not None
+
+
+def _simulate(analyses: Analyses) -> list[Block]:
+    """``dvatool simulate`` (``--absorbers both``, or ``off`` without absorbers): the roller-rig
+    runs and the Figure 15 analogues."""
+    from dvatool.simulate.plots import (
+        plot_creepage_spectrogram,
+        plot_phase_plane,
+        plot_velocity_spectrum,
+    )
+    from dvatool.simulate.report import SimulateReport
+    from dvatool.simulate.run import first_torsion_frequency, rig_setup, run_cases
+
+    def compute() -> SimulateReport:
+        config, file = analyses.config, analyses.file
+        setup = rig_setup(config, file)
+        cases = run_cases(setup, "both" if setup.absorbers else "off")
+        return SimulateReport(config.name or "", setup, cases, wall_time=0.0)
+
+    report = analyses.get("simulate", compute)
+    setup, cases = report.setup, report.cases
+    f1 = first_torsion_frequency(setup.model)
+    s = report.summary()
+    labels = " and ".join(c.label for c in cases)
+    ratio = (
+        f"; peak ratio without/with {s['peak_ratio']:.4g}" if len(cases) > 1 else ""
+    )  # one run: no ratio
+    return [
+        *tables(report, "simulate"),
+        figure(
+            lambda c: plot_creepage_spectrogram(c, setup),
+            cases[0],
+            "simulate-spectrogram",
+            f"Creepage spectrogram, {cases[0].label}",
+            "Analogue of seed Figure 15a: the longitudinal creepage at the shaker's wheel "
+            f"({setup.contacts[setup.shaker].station}) over time [s] and frequency [Hz] during "
+            f"the sine sweep, {cases[0].label}.",
+        ),
+        figure(
+            lambda cs: plot_phase_plane(cs, setup, f1),
+            cases,
+            "simulate-phase-plane",
+            "Creepage against creep force at the first torsion frequency",
+            "Analogue of seed Figure 15b: the creepage-creep force limit cycle at the first "
+            f"torsion frequency ({f1:.2f} Hz), {labels}.",
+        ),
+        figure(
+            lambda cs: plot_velocity_spectrum(cs, setup),
+            cases,
+            "simulate-velocity-spectrum",
+            "Spectrum of the wheel's rotational velocity",
+            "Analogue of seed Figures 15c-d: amplitude spectrum of the measured wheel's "
+            f"rotational velocity, {labels}{ratio}.",
+        ),
+    ]
+
+
 def _corrugation_absent(config: Config) -> str:
     from dvatool.corrugation.run import REQUIRED_SECTIONS
 
@@ -471,6 +530,15 @@ register_section(
         has_scatter,
         _monte_carlo,
         absent="no [sensitivity.scatter]",
+    )
+)
+register_section(
+    Section(
+        "simulate",
+        "Roller rig: time-domain simulation (seed Figure 15)",
+        _simulate_applies,
+        _simulate,
+        absent="no [rig] section",
     )
 )
 register_section(

@@ -34,7 +34,10 @@ def plot_creepage_spectrogram(case: CaseResult, setup: RigSetup, *, f_max: float
     fig, ax = plt.subplots(figsize=(8.0, 4.5), layout="constrained")
     level = 10.0 * np.log10(np.maximum(sxx[sel], 1e-300))
     top = float(level.max())
-    mesh = ax.pcolormesh(t, f[sel], level, shading="auto", vmin=top - 60.0, vmax=top)
+    # the mesh as an image in vector files (SVG, PDF): thousands of cells, not thousands of paths
+    mesh = ax.pcolormesh(
+        t, f[sel], level, shading="auto", vmin=top - 60.0, vmax=top, rasterized=True
+    )
     fig.colorbar(mesh, ax=ax, label="creepage PSD [dB re 1/Hz]")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("frequency [Hz]")
