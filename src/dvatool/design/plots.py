@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from dvatool.design.absorber import Absorber, equal_peak_design, rolling_receptance_with
-from dvatool.io.plotting import _plain_log_ticks, _pyplot, db
+from dvatool.io.plotting import _plain_log_ticks, _pyplot, db, wrap_title
 from dvatool.model.wheelset import TWO_PI
 
 if TYPE_CHECKING:
@@ -100,8 +100,11 @@ def plot_receptance(
     fig.legend(handles, labels, loc="outside lower center", fontsize=8, ncols=3, frameon=False)
     title = result.name or "wheelset"
     ax.set_title(
-        f"{title}: rolling-direction receptance at {result.station} "
-        f"(r = {result.model.rolling_radius:g} m)",
+        wrap_title(
+            ax,
+            f"{title}: rolling-direction receptance at {result.station} "
+            f"(r = {result.model.rolling_radius:g} m)",
+        ),
         fontsize=10,
     )
     return fig
@@ -243,7 +246,9 @@ def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
         frameon=False,
     )
     fig.suptitle(
-        f"{result.name or 'wheelset'}\noptimised absorbers, receptance at {result.station}",
+        wrap_title(
+            fig, f"{result.name or 'wheelset'}\noptimised absorbers, receptance at {result.station}"
+        ),
         fontsize=10,
     )
     return fig

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from dvatool.identify.run import IdentifyResult
-from dvatool.io.plotting import _plain_log_ticks, _pyplot, db
+from dvatool.io.plotting import _plain_log_ticks, _pyplot, db, wrap_title
 
 
 def phase_deg(values: np.ndarray) -> np.ndarray:
@@ -66,7 +66,9 @@ def plot_fit(result: IdentifyResult) -> Any:
     ax_p.set_ylabel("phase [deg]")
     ax_p.set_yticks([-180, -90, 0])
     ax_p.set_xlabel("frequency [Hz]")
-    ax_m.set_title(f"{result.name}: driving-point receptance at {result.station}")
+    ax_m.set_title(
+        wrap_title(ax_m, f"{result.name}: driving-point receptance at {result.station}", 12.0)
+    )
     ax_m.legend(fontsize=8, loc="lower left")
     for ax in (ax_m, ax_p):
         ax.grid(True, which="both", alpha=0.3)

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from dvatool.io.plotting import _pyplot
+from dvatool.io.plotting import _pyplot, wrap_title
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -88,8 +88,12 @@ def plot_placement(result: PlacementResult) -> Figure:
     ax.legend(handles=handles, loc="upper center", fontsize=8, ncols=2)
     ax.grid(True, axis="y", alpha=0.3)
     ax.set_title(
-        f"{result.name or 'wheelset'}: absorber placement, response worst of "
-        f"{', '.join(result.response_stations)}\ninertia: {result.rule.describe()}",
+        wrap_title(
+            ax,
+            f"{result.name or 'wheelset'}: absorber placement, response worst of "
+            f"{', '.join(result.response_stations)}\ninertia: {result.rule.describe()}",
+            9.0,
+        ),
         fontsize=9,
     )
     fig.tight_layout()

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from dvatool.io.plotting import _pyplot
+from dvatool.io.plotting import _pyplot, wrap_title
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -149,7 +149,11 @@ def plot_ring_section(design: RingDesign) -> Figure:
     )
     if not design.sizing.feasible:
         title += f"\nclosest feasible ring: {', '.join(design.sizing.limits)} binds"
-    fig.suptitle(title, fontsize=9.5, color="k" if design.sizing.feasible else "tab:red")
+    fig.suptitle(
+        wrap_title(fig, title, 9.5),
+        fontsize=9.5,
+        color="k" if design.sizing.feasible else "tab:red",
+    )
     return fig
 
 
@@ -251,7 +255,10 @@ def plot_attenuation_vs_temperature(result: RingResult) -> Figure:
         min(min(p.attenuation_db for p in d.sweep) for d in result.designs) if result.designs else 0
     )
     top.set_ylim(bottom=min(0.0, low - 3.0))
-    top.set_title(f"{result.name or 'wheelset'}: realised ring(s) over temperature", fontsize=10)
+    top.set_title(
+        wrap_title(top, f"{result.name or 'wheelset'}: realised ring(s) over temperature"),
+        fontsize=10,
+    )
     bottom.set_xlabel("temperature [°C]")
     bottom.set_ylabel("absorber tuning f_a [Hz]")
     eta_ax.set_ylabel("loss factor η [-]")
@@ -334,7 +341,9 @@ def plot_rings_section(design: RingDesign) -> Figure:
     )
     if not design.sizing.feasible:
         title += f"\nclosest feasible rings: {', '.join(design.sizing.limits)} binds"
-    ax.set_title(title, fontsize=9.5, color="k" if design.sizing.feasible else "tab:red")
+    ax.set_title(
+        wrap_title(ax, title, 9.5), fontsize=9.5, color="k" if design.sizing.feasible else "tab:red"
+    )
     return fig
 
 
@@ -371,8 +380,12 @@ def plot_material_ranking(design: RingDesign) -> Figure:
     ax.legend(fontsize=8, loc="lower right")
     lo, hi = design.spec.temperature_range or (design.spec.temperature,) * 2
     ax.set_title(
-        f"{design.absorber.name}: candidate elastomers ({design.tuning} tuning, "
-        f"{lo:g}..{hi:g} °C); chosen: {design.material}",
+        wrap_title(
+            ax,
+            f"{design.absorber.name}: candidate elastomers ({design.tuning} tuning, "
+            f"{lo:g}..{hi:g} °C); chosen: {design.material}",
+            9.5,
+        ),
         fontsize=9.5,
     )
     return fig

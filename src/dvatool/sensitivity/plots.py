@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from dvatool.io.plotting import _pyplot
+from dvatool.io.plotting import _pyplot, wrap_title
 from dvatool.sensitivity.report import change_percent
 
 if TYPE_CHECKING:
@@ -70,8 +70,11 @@ def plot_sweep(sweep: Sweep) -> Figure:
     ax.legend(loc="lower center", fontsize=8)
     names = ", ".join(sweep.study.absorbers[i].name for i in sweep.study.perturbed)
     ax.set_title(
-        f"Absorber efficiency in non-tuned conditions: mode {sweep.study.mode} "
-        f"({names}), response at {sweep.study.station}",
+        wrap_title(
+            ax,
+            f"Absorber efficiency in non-tuned conditions: mode {sweep.study.mode} "
+            f"({names}), response at {sweep.study.station}",
+        ),
         fontsize=10,
     )
     return fig
@@ -124,8 +127,11 @@ def plot_map(sweep: Sweep) -> Figure:
     ]
     axes[1].legend(handles=handles, loc="lower right", fontsize=8)
     fig.suptitle(
-        f"Mode {sweep.study.mode}: attenuation vs {pa.name} and {pb.name} "
-        f"(response at {sweep.study.station})",
+        wrap_title(
+            fig,
+            f"Mode {sweep.study.mode}: attenuation vs {pa.name} and {pb.name} "
+            f"(response at {sweep.study.station})",
+        ),
         fontsize=10,
     )
     return fig
@@ -182,8 +188,12 @@ def plot_histogram(result: MonteCarlo, bins: int = 60) -> Figure:
         for d in result.distributions
     )
     ax.set_title(
-        f"Monte Carlo, {result.samples} samples, seed {result.seed} (mode {result.study.mode})\n"
-        f"scatter: {scatter}",
+        wrap_title(
+            ax,
+            f"Monte Carlo, {result.samples} samples, seed {result.seed} "
+            f"(mode {result.study.mode})\nscatter: {scatter}",
+            9.0,
+        ),
         fontsize=9,
     )
     return fig
