@@ -6,14 +6,19 @@ numba (a dependency), which costs a one-off compilation and ~0.5 s of start-up p
 (README: Dependencies).
 """
 
+import sys
+
 from setuptools import Extension, setup
+
+# GCC and Clang flags; MSVC (Windows) does not know them and optimises (/Ox) by default
+FLAGS = [] if sys.platform == "win32" else ["-O2", "-std=c99", "-fno-fast-math"]
 
 setup(
     ext_modules=[
         Extension(
             "dvatool.simulate._ckernel",
             ["src/dvatool/simulate/_ckernel.c"],
-            extra_compile_args=["-O2", "-std=c99", "-fno-fast-math"],
+            extra_compile_args=FLAGS,
             optional=True,
         )
     ]
