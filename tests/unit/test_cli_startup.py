@@ -71,3 +71,14 @@ def test_installed_command_imports_only_its_own_module():
     assert "dvatool.cli.design" in loaded
     for other in ("batch", "simulate", "report", "sensitivity"):
         assert f"dvatool.cli.{other}'" not in loaded
+
+
+def test_version_registers_no_command():
+    code = (
+        "import sys; from dvatool.cli import main; sys.argv = ['dvatool', '--version']\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "print(sorted(m for m in sys.modules if m.startswith('dvatool.cli.')), file=sys.stderr)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == f"dvatool {__import__('dvatool').__version__}"
+    assert out.stderr.strip().splitlines()[-1] == "['dvatool.cli.common']"

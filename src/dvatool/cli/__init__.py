@@ -97,5 +97,10 @@ def main() -> None:
     # no pydantic plugin instruments dvatool's config models; looking for one (an entry-point
     # scan of every installed distribution) is a tenth of `dvatool design`'s start-up
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "1")
-    command = requested_command(sys.argv[1:])
-    make_app(None if command is None else [command])(prog_name="dvatool")
+    argv = sys.argv[1:]
+    command = requested_command(argv)
+    if argv == ["--version"]:  # the root callback prints it and exits: no command needed
+        names: list[str] | None = []
+    else:
+        names = None if command is None else [command]
+    make_app(names)(prog_name="dvatool")
