@@ -163,3 +163,24 @@ def test_creep_table_reproduces_the_law():
     exact = law(nu, load)[0]
     # cubic Hermite in nu, linear in load (9 nodes over 200 N): < 1e-5 of mu N
     np.testing.assert_allclose(table.evaluate(nu, load), exact, rtol=0, atol=1e-5 * 940.0)
+
+
+@pytest.mark.parametrize("kernel", ["numba", "python"])
+def test_every_kernel_gives_the_command_the_same_figures(tmp_path, monkeypatch, kernel):
+    """With the C loop not built (or numba missing too), `dvatool simulate` runs the fallback
+    loop, says so when it is the slow one, and prints the same figures (round-off)."""
+    import dvatool.simulate.kernel as K
+
+    if kernel == "numba" and not K.HAVE_NUMBA:
+        pytest.skip("numba is not installed")
+    config = str(_short(tmp_path, duration=0.1))
+    reference = CliRunner().invoke(app, ["simulate", config, "--format", "json"])
+    assert reference.exit_code == 0, reference.output
+    monkeypatch.setattr(K, "KERNEL", kernel)
+    result = CliRunner().invoke(app, ["simulate", config, "--format", "json"])
+    assert result.exit_code == 0, result.output
+    slow = "the C kernel is not built and numba is not importable"
+    assert (slow in result.stderr) == (kernel == "python")
+    a, b = json.loads(reference.stdout), json.loads(result.stdout)
+    for key in ("peak_without", "peak_with", "limit_cycle_area_without", "limit_cycle_area_with"):
+        assert b[key] == pytest.approx(a[key], rel=1e-9), key
