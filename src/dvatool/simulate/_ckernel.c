@@ -68,6 +68,25 @@ typedef struct {
     double speed, nu0, dnu;
 } Params;
 
+/* The table cell of grid coordinate s on n points, clamped to the table's ends as kernel.py
+ * does (below: cell 0 at its start; above: the last cell at its end); *frac = s - cell. */
+static Py_ssize_t cell(double s, Py_ssize_t n, double *frac)
+{
+    double f = floor(s);
+    Py_ssize_t i;
+    if (f < 0.0) {
+        i = 0;
+        s = 0.0;
+    } else if (f > (double)(n - 2)) {
+        i = n - 2;
+        s = (double)(n - 1);
+    } else {
+        i = (Py_ssize_t)f;
+    }
+    *frac = s - (double)i;
+    return i;
+}
+
 /* Creep force from the table at one point: cubic Hermite in nu, linear in load. [N] */
 static double table_force(double nu, double load, double nu0, double dnu, double load0,
                           double dload, const double *force, const double *slope,
@@ -76,30 +95,8 @@ static double table_force(double nu, double load, double nu0, double dnu, double
     double s = (nu - nu0) / dnu;
     double p = (load - load0) / dload;
     if (isnan(s) || isnan(p)) return NAN;
-    double fi = floor(s);
-    Py_ssize_t i;
-    if (fi < 0.0) {
-        i = 0;
-        s = 0.0;
-    } else if (fi > (double)(n_nu - 2)) {
-        i = n_nu - 2;
-        s = (double)(n_nu - 1);
-    } else {
-        i = (Py_ssize_t)fi;
-    }
-    double t = s - (double)i;
-    double fj = floor(p);
-    Py_ssize_t j;
-    if (fj < 0.0) {
-        j = 0;
-        p = 0.0;
-    } else if (fj > (double)(n_load - 2)) {
-        j = n_load - 2;
-        p = (double)(n_load - 1);
-    } else {
-        j = (Py_ssize_t)fj;
-    }
-    double w = p - (double)j;
+    double t, w;
+    Py_ssize_t i = cell(s, n_nu, &t), j = cell(p, n_load, &w);
     double t2 = t * t;
     double t3 = t2 * t;
     double h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
