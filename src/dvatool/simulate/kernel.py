@@ -22,8 +22,8 @@ one loop; the first one available is used (:data:`KERNEL`):
     the functions of this module compiled by numba (a dependency) on first use and cached next
     to the module; numba is imported only on this path.
 ``"python"``
-    the same functions uncompiled, plain Python over numpy arrays: the same scheme, ~30x
-    slower (``dvatool simulate`` warns).
+    the same functions uncompiled, plain Python over numpy arrays: the same scheme, 25-30x
+    slower than numba and 50-70x slower than C (``dvatool simulate`` warns).
 
 The three agree to round-off (tests/identities/test_simulate_kernels.py): the C loop sums the
 matrix-vector products in index order, numba through BLAS.
@@ -47,8 +47,8 @@ def _numba_available() -> bool:
     return importlib.util.find_spec("numba") is not None
 
 
-KERNEL = "c" if _ckernel is not None else ("numba" if _numba_available() else "python")
-HAVE_NUMBA = _numba_available()
+HAVE_NUMBA = _numba_available()  # installed (whether or not the loop uses it)
+KERNEL = "c" if _ckernel is not None else ("numba" if HAVE_NUMBA else "python")
 
 
 def _table_force(nu, load, nu0, dnu, load0, dload, force, slope):
