@@ -140,6 +140,12 @@ class Criterion:
 
 CRITERIA: dict[str, Criterion] = {}
 FIGURE_SOURCES: dict[str, Callable[[Any], dict[str, float]]] = {}
+# where a built-in analysis registers its figures (imported by figures_of on first use, so that
+# a command that writes no files, and imports no outputs module, still has its figures)
+FIGURE_MODULES: dict[str, str] = {
+    "design": "dvatool.design.outputs",
+    "ring": "dvatool.ring.outputs",
+}
 
 
 def register_criterion(criterion: Criterion) -> Criterion:
@@ -157,8 +163,12 @@ def figures_of(analysis: str, result: Any) -> dict[str, float]:
     """The named figures of an analysis' result (empty if the analysis has no figures).
 
     Each feature registers its figures when its module is imported (``design`` and ``ring``
-    in their ``outputs.py``): import that module first.
+    in their ``outputs.py``, :data:`FIGURE_MODULES`, imported here when not yet).
     """
+    if analysis not in FIGURE_SOURCES and analysis in FIGURE_MODULES:
+        import importlib
+
+        importlib.import_module(FIGURE_MODULES[analysis])
     source = FIGURE_SOURCES.get(analysis)
     return dict(source(result)) if source is not None else {}
 

@@ -142,3 +142,26 @@ def test_design_exits_2_on_a_bad_criterion(tmp_path):
     assert f"error: {path}: criteria.min_attenuation_db.4: no absorber targets mode 4" in (
         " ".join(result.stderr.split())
     )
+
+
+@pytest.mark.parametrize(
+    ("command", "limit"),
+    [("design", "min_attenuation_db = 25.0"), ("ring", "max_ring_outer_radius = 0.04")],
+)
+def test_installed_command_judges_criteria_without_out(tmp_path, command, limit):
+    """A fresh `dvatool design|ring FILE -f json` (no --out, so no outputs module imported by
+    anyone) still computes its figures and exits 1 on a failed limit."""
+    import subprocess
+    import sys
+
+    source = BENCH if command == "design" else BENCH.with_name("ltn_inrets_bench_ring.toml")
+    text = source.read_text().split("\n[criteria]")[0]
+    path = tmp_path / "c.toml"
+    path.write_text(text + "\n[criteria]\n" + limit + "\n")
+    run = subprocess.run(
+        [sys.executable, "-m", "dvatool", command, str(path), "-f", "json"],
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 1, run.stderr
+    assert "criterion failed" in run.stderr and "not evaluated" not in run.stderr

@@ -175,8 +175,6 @@ class Analyses:
     def figures(self) -> dict[str, float]:
         """The named figures ``[criteria]`` limits, of every analysis ``dvatool batch`` runs on
         this config (design; ring with rings; Monte Carlo with a scatter)."""
-        import dvatool.design.outputs  # registers the design's figures
-        import dvatool.ring.outputs  # noqa: F401  (registers the ring's figures)
         from dvatool.criteria import figures_of, merge_figures
 
         out: dict[str, float] = {}
