@@ -21,6 +21,7 @@ gets is set by an :class:`InertiaRule` (docs/placement.md):
 from __future__ import annotations
 
 import itertools
+import json
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Literal
@@ -150,10 +151,21 @@ def candidate_config(config: Config, moves: dict[int, tuple[str, float, float]])
     return config.model_copy(update={"absorbers": specs})
 
 
-def _run(config: Config, model: TorsionModel, file: str) -> DesignResult:
-    absorbers, warnings = design_absorbers(config, model, file)
-    result = evaluate(model, absorbers, response_stations(config), config.name or "")
-    return DesignResult(**{**result.__dict__, "warnings": warnings})
+def _run(
+    config: Config, model: TorsionModel, file: str, memo: dict[str, DesignResult]
+) -> DesignResult:
+    """``dvatool design`` of ``config`` on ``model``, once per distinct set of absorbers: the
+    study asks for the same design more than once (the configured stations are among the
+    candidates and among the combinations), and a design may be a whole optimisation."""
+    # an absorber's default name is what the design calls it anyway ("A1", ...)
+    key = json.dumps(
+        [a.model_dump(mode="json", exclude={"name"}) for a in config.absorbers], sort_keys=True
+    )
+    if key not in memo:
+        absorbers, warnings = design_absorbers(config, model, file)
+        result = evaluate(model, absorbers, response_stations(config), config.name or "")
+        memo[key] = DesignResult(**{**result.__dict__, "warnings": warnings})
+    return memo[key]
 
 
 def _figures(
@@ -220,7 +232,8 @@ def run_placement(
     model = build_model(config)
     candidates = list(stations) if stations is not None else list(model.stations)
     _check_inputs(config, model, candidates, rule, file)
-    base = _run(config, model, file)  # the config's own model problems are raised here
+    memo: dict[str, DesignResult] = {}
+    base = _run(config, model, file, memo)  # the config's own model problems are raised here
     designed = designed_inertias(config, model)
     base_worst, _ = _figures(base)
     warnings: list[str] = []
@@ -230,7 +243,9 @@ def run_placement(
         found: list[Candidate] = []
         for station in candidates:
             found.append(
-                _candidate(config, model, i, station, rule, designed[i], base_worst, file, warnings)
+                _candidate(
+                    config, model, i, station, rule, designed[i], base_worst, file, warnings, memo
+                )
             )
         feasible = [c for c in found if c.feasible]
         # its own mode first (what the absorber is for), then the worst over every mode (how
@@ -245,7 +260,7 @@ def run_placement(
             else None
         )
         placements.append(AbsorberPlacement(name, spec.mode, spec.station, found, best))
-    best = _best_combination(config, model, placements, file)
+    best = _best_combination(config, model, placements, file, memo)
     return PlacementResult(
         name=config.name or "",
         model=model,
@@ -294,6 +309,7 @@ def _candidate(
     base_worst: dict[int, float | None],
     file: str,
     warnings: list[str],
+    memo: dict[str, DesignResult],
 ) -> Candidate:
     spec = config.absorbers[i]
     ratio = model.modal_amplitude_ratio(spec.mode, station)
@@ -309,7 +325,7 @@ def _candidate(
         )
     inertia = _inertia(rule, config, model, i, station, designed)
     moved = candidate_config(config, {i: (station, inertia, m_eff)})
-    result = _run(moved, model, file)
+    result = _run(moved, model, file, memo)
     name = spec.name or f"A{i + 1}"
     warnings += [f"{name} at {station}: {w}" for w in result.warnings]
     worst, by_station = _figures(result)
@@ -332,7 +348,11 @@ def _candidate(
 
 
 def _best_combination(
-    config: Config, model: TorsionModel, placements: list[AbsorberPlacement], file: str
+    config: Config,
+    model: TorsionModel,
+    placements: list[AbsorberPlacement],
+    file: str,
+    memo: dict[str, DesignResult],
 ) -> Combination | None:
     """Exhaustive over the feasible candidates when there are at most ``EXHAUSTIVE_LIMIT``
     combinations, else coordinate-wise from the best station of each absorber."""
@@ -349,7 +369,7 @@ def _best_combination(
                 i: (options[i][j].station, options[i][j].inertia, options[i][j].effective_inertia)
                 for i, j in enumerate(choice)
             }
-            worst, _ = _figures(_run(candidate_config(config, moves), model, file))
+            worst, _ = _figures(_run(candidate_config(config, moves), model, file, memo))
             cache[key] = (_worst(list(worst.values())), worst)
         return _score(cache[key][0])
 
