@@ -10,6 +10,7 @@ input problems become :class:`~dvatool.config.ConfigError` problems.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -275,14 +276,20 @@ class CorrugationModel:
         )
 
 
-def build_corrugation(config: Config, file: str = "<config>") -> CorrugationModel:
-    """Validate the corrugation sections and assemble the model. Raises ConfigError."""
+def build_corrugation(
+    config: Config, file: str = "<config>", *, design: Any = None
+) -> CorrugationModel:
+    """Validate the corrugation sections and assemble the model. Raises ConfigError.
+
+    ``design``: the config's ``DesignResult`` when ``dvatool design`` has run already (the
+    report); None: designed here."""
     from dvatool.design.run import run_design
 
     problems = corrugation_problems(config)
     if problems:
         raise ConfigError(file, problems)
-    design = run_design(config, file)
+    if design is None:
+        design = run_design(config, file)
     op, track, wear, vehicle = config.operation, config.track, config.wear, config.vehicle
     assert op and track and wear and vehicle
     contact, c11, law = creep_law_of(config, file)
@@ -428,9 +435,11 @@ def run_corrugation(
     *,
     frequency_hz: np.ndarray | None = None,
     inertia_ratios: np.ndarray | None = None,
+    design: Any = None,
 ) -> CorrugationResult:
-    """Growth spectra without/with the config's absorbers and the inertia-ratio sweep."""
-    model = build_corrugation(config, file)
+    """Growth spectra without/with the config's absorbers and the inertia-ratio sweep;
+    ``design`` as :func:`build_corrugation`."""
+    model = build_corrugation(config, file, design=design)
     if frequency_hz is None:
         lo, hi, n = DEFAULT_FREQUENCY
         frequency_hz = np.linspace(lo, hi, n)

@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from dvatool.identify.fit import db_rms
 from dvatool.identify.run import IdentifyResult
 from dvatool.io.render import Column, Table
 
@@ -64,8 +65,13 @@ class IdentifyReport:
         r = self.result
         rows = []
         for m in [r.without, *r.with_absorbers]:
-            model = r.model_receptance(m)
-            rms = float(np.sqrt(np.mean((20.0 * np.log10(np.abs(model / m.receptance))) ** 2)))
+            # the fits' own residuals (identify.fit.db_rms of the same model and data)
+            if m is r.without:
+                rms = r.host.residual_db_rms
+            elif r.absorber_fit is not None and m.name in r.absorber_fit.residual_db_rms:
+                rms = r.absorber_fit.residual_db_rms[m.name]
+            else:
+                rms = db_rms(r.model_receptance(m), m.receptance)
             rows.append(
                 {
                     "name": m.name,

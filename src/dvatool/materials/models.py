@@ -223,7 +223,8 @@ class Material:
         s = self.spec
         f = np.asarray(frequency_hz, dtype=float)
         t = np.asarray(temperature, dtype=float)
-        f, t = np.broadcast_arrays(f, t)
+        # the shift is a function of temperature only: evaluated on its own shape, then
+        # broadcast against frequency by the product
         reduced = f * 10.0 ** self.log_shift(t)
         omega = TWO_PI * reduced
         if s.fractional_zener is not None:

@@ -167,7 +167,10 @@ class Analyses:
 
         def compute() -> CorrugationResult:
             return run_corrugation(
-                self.config, self.file, inertia_ratios=np.linspace(*CORRUGATION_INERTIA_RATIOS)
+                self.config,
+                self.file,
+                inertia_ratios=np.linspace(*CORRUGATION_INERTIA_RATIOS),
+                design=self.design(),
             )
 
         return self.get("corrugation", compute)
