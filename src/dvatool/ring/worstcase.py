@@ -394,7 +394,8 @@ def _one_ring(
     extra = [float(np.log(s)) for s in starts if s > 0 and lo <= np.log(s) <= hi]
     xs = np.array(sorted({*grid.tolist(), *extra}))
     values = np.array([problem.sampled_worst(parts(x), temps) for x in xs])
-    best_x = float(xs[int(np.argmax(values))])
+    # best_v: the sampled worst case of best_x at the current temperatures, kept with it
+    best_x, best_v = float(xs[int(np.argmax(values))]), float(values.max())
     for _ in range(MAX_EXCHANGES + 1):
         i = int(np.searchsorted(xs, best_x))
         a, b = float(xs[max(i - 1, 0)]), float(xs[min(i + 1, xs.size - 1)])
@@ -405,10 +406,10 @@ def _one_ring(
                 method="bounded",
                 options={"xatol": 1e-5},
             )
-            if -out.fun > problem.sampled_worst(parts(best_x), temps):
-                best_x = float(out.x)
+            if -out.fun > best_v:
+                best_x, best_v = float(out.x), float(-out.fun)
         worst = problem.worst(parts(best_x), temps)
-        sampled = problem.sampled_worst(parts(best_x), temps)
+        sampled = best_v
         if (
             worst.attenuation_db >= sampled - 0.005
             or len(temps) > SEARCH_TEMPERATURES + 1 + MAX_EXCHANGES
@@ -416,7 +417,10 @@ def _one_ring(
             break
         temps = sorted({*temps, worst.temperature})
         values = np.array([problem.sampled_worst(parts(x), temps) for x in xs])
-        best_x = float(xs[int(np.argmax(values))]) if values.max() > sampled else best_x
+        if values.max() > sampled:
+            best_x, best_v = float(xs[int(np.argmax(values))]), float(values.max())
+        else:
+            best_v = problem.sampled_worst(parts(best_x), temps)
     return parts(best_x), feasible
 
 

@@ -77,13 +77,14 @@ def evaluate(study: Study, batch: DesignBatch) -> Metrics:
     n = len(batch)
     lo, hi = study.band(batch.natural_omega)
     host = batch.without_absorbers()
-    if _host_constant(batch):
+    constant = _host_constant(batch)
+    if constant:
         one = band_peaks(study.system, host.rows(slice(0, 1)), lo[:1], hi[:1])
         without = BandPeak(np.repeat(one.magnitude, n), np.repeat(one.omega, n))
     else:
         without = band_peaks(study.system, host, lo, hi)
     with_abs = band_peaks(study.system, batch, lo, hi, seeds=study.seeds)
-    at = without.omega[:1].reshape(()) if _host_constant(batch) else without.omega
+    at = without.omega[:1].reshape(()) if constant else without.omega
     at_resonance = np.abs(receptance(study.system, at, batch))
     return Metrics(
         peak_attenuation_db=20.0 * np.log10(without.magnitude / with_abs.magnitude),
