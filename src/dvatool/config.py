@@ -66,6 +66,19 @@ class Config(Section):
     measurements: list[MeasurementSpec] = []
 
 
+def has_rings(config: Config) -> bool:
+    """The config realises an absorber as a viscoelastic ring (``[absorbers.ring]``)."""
+    return any(getattr(a, "ring", None) is not None for a in config.absorbers)
+
+
+def has_scatter(config: Config) -> bool:
+    """The config gives a Monte Carlo scatter (``[sensitivity.scatter]`` with a parameter)."""
+    spec = config.sensitivity
+    return spec is not None and any(
+        getattr(spec.scatter, k) is not None for k in type(spec.scatter).model_fields
+    )
+
+
 def semantic_problems(config: Config, *, need_model: bool = True) -> list[Problem]:
     """Rules that involve more than one key (all of them, collected, in a fixed order).
 

@@ -173,6 +173,12 @@ def figures_of(analysis: str, result: Any) -> dict[str, float]:
     return dict(source(result)) if source is not None else {}
 
 
+def figure_unit(name: str) -> str:
+    """The unit of a named figure (``attenuation_db[2]`` -> ``dB``), "" for none."""
+    base = name.split("[")[0]
+    return next((c.unit for c in CRITERIA.values() if c.figure == base), "")
+
+
 def merge_figures(into: dict[str, float], new: Mapping[str, float]) -> None:
     """Add ``new`` figures; a figure two analyses compute keeps the value on the safe side of
     its criterion (the lower of two worst cases, the larger of two radii). A figure may be a

@@ -20,6 +20,8 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
+from dvatool.io.problems import key_path
+
 if TYPE_CHECKING:
     from dvatool.config import Config
 
@@ -184,13 +186,6 @@ def _matches(pattern: Sequence[str], location: tuple[Any, ...]) -> bool:
     return True
 
 
-def _path(location: tuple[Any, ...]) -> str:
-    out = ""
-    for part in location:
-        out += f"[{part}]" if isinstance(part, int) else ("." if out else "") + str(part)
-    return out
-
-
 def plausibility_warnings(config: Config) -> list[str]:
     """Every value of ``config`` outside its plausible range: one line each, in file order.
 
@@ -203,7 +198,7 @@ def plausibility_warnings(config: Config) -> list[str]:
             continue
         for pattern, p in patterns:
             if _matches(pattern, location):
-                line = check_value(p, _path(location), float(value))
+                line = check_value(p, key_path(location), float(value))
                 if line is not None:
                     out.append(line)
                 break

@@ -24,6 +24,7 @@ from typing import Any
 
 from dvatool.batch.jobs import BatchOptions, Job
 from dvatool.batch.summary import BatchResult, Status, clean_staging, publish, rounded
+from dvatool.config import has_rings, has_scatter
 
 # --------------------------------------------------------------------------------------------
 # Analyses (pluggable)
@@ -79,10 +80,6 @@ def _run_design(config: Any, file: str, options: BatchOptions) -> AnalysisOutput
     return AnalysisOutput(figures_of("design", result), list(result.warnings), files, result)
 
 
-def _ring_applies(config: Any) -> bool:
-    return any(getattr(a, "ring", None) is not None for a in config.absorbers)
-
-
 def _run_ring(config: Any, file: str, options: BatchOptions) -> AnalysisOutput:
     """``dvatool ring``: ring sizing, attenuation at the design temperature and over the range
     (figures ``worst_case_attenuation_db[mode]``, ``ring_outer_radius[absorber]``)."""
@@ -94,13 +91,6 @@ def _run_ring(config: Any, file: str, options: BatchOptions) -> AnalysisOutput:
     result = run_rings(config, material_library(config, []), file)
     files = outputs(result, options.output_options()) if options.write_files else {}
     return AnalysisOutput(figures_of("ring", result), list(result.warnings), files, result)
-
-
-def _monte_carlo_applies(config: Any) -> bool:
-    spec = config.sensitivity
-    return spec is not None and any(
-        getattr(spec.scatter, k) is not None for k in type(spec.scatter).model_fields
-    )
 
 
 def _run_monte_carlo(
@@ -120,12 +110,14 @@ def _run_monte_carlo(
     spec = config.sensitivity
     done = results or {}
     try:
-        if any(getattr(a, "ring", None) is not None for a in config.absorbers):
+        if has_rings(config):
             from dvatool.materials.models import material_library
 
-            # the realised ring (g G*(f, T)) at its design temperature, as dvatool sensitivity
-            library = material_library(config, [])
-            study, _ = se.ring_study(config, library, file=file, rings=done.get("ring"))
+            # the realised ring (g G*(f, T)) at its design temperature, as dvatool sensitivity;
+            # the library only sizes rings the ring analysis has not
+            rings = done.get("ring")
+            library = material_library(config, []) if rings is None else None
+            study, _ = se.ring_study(config, library, file=file, rings=rings)
         else:
             design = done.get("design") or run_design(config, file)
             study = se.make_study(design.model, design.station, design.absorbers)
@@ -144,10 +136,8 @@ def _run_monte_carlo(
 
 
 register_analysis(Analysis("design", _design_applies, _run_design))
-register_analysis(Analysis("ring", _ring_applies, _run_ring))
-register_analysis(
-    Analysis("monte-carlo", _monte_carlo_applies, _run_monte_carlo, uses_results=True)
-)
+register_analysis(Analysis("ring", has_rings, _run_ring))
+register_analysis(Analysis("monte-carlo", has_scatter, _run_monte_carlo, uses_results=True))
 
 # --------------------------------------------------------------------------------------------
 # One config

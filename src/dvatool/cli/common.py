@@ -37,6 +37,9 @@ ConfigPath = Annotated[Path, typer.Argument(help="Input TOML file.", show_defaul
 FormatOption = Annotated[
     OutputFormat, typer.Option("--format", "-f", help="Output on stdout.", case_sensitive=False)
 ]
+PlotFormatOption = Annotated[
+    PlotFormat, typer.Option("--plot-format", help="Format of the plots written with --out.")
+]
 OutOption = Annotated[
     Path | None, typer.Option("--out", "-o", help="Folder for result files and plots.")
 ]

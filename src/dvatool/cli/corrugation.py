@@ -11,6 +11,7 @@ from dvatool.cli.common import (
     FormatOption,
     OutOption,
     PlotFormat,
+    PlotFormatOption,
     StrictOption,
     fail_input,
     guarded,
@@ -59,9 +60,7 @@ def corrugation(
             help="Inertia ratios LO:HI:N for the grinding-interval sweep (absorbers redesigned).",
         ),
     ] = DEFAULT_INERTIA_RATIO,
-    plot_format: Annotated[
-        PlotFormat, typer.Option("--plot-format", help="Format of the plots written with --out.")
-    ] = PlotFormat.png,
+    plot_format: PlotFormatOption = PlotFormat.png,
     strict: StrictOption = False,
 ) -> None:
     """Corrugation growth rate Re G vs frequency and wavelength (seed Eq. 16) without and with

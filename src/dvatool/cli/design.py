@@ -3,15 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
-
-import typer
+from typing import TYPE_CHECKING
 
 from dvatool.cli.common import (
     ConfigPath,
     FormatOption,
     OutOption,
     PlotFormat,
+    PlotFormatOption,
     StrictOption,
     guarded,
     load_or_exit,
@@ -30,9 +29,7 @@ def design(
     file: ConfigPath,
     format: FormatOption = OutputFormat.table,
     out: OutOption = None,
-    plot_format: Annotated[
-        PlotFormat, typer.Option("--plot-format", help="Format of the plot written with --out.")
-    ] = PlotFormat.png,
+    plot_format: PlotFormatOption = PlotFormat.png,
     strict: StrictOption = False,
 ) -> None:
     """Design the absorbers of FILE (equal peak, H∞, H2, loss-factor, robust, or as given) and

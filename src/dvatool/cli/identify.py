@@ -12,6 +12,7 @@ from dvatool.cli.common import (
     FormatOption,
     OutOption,
     PlotFormat,
+    PlotFormatOption,
     fail_input,
     guarded,
     info,
@@ -45,9 +46,7 @@ def identify(
             "`dvatool design`.",
         ),
     ] = None,
-    plot_format: Annotated[
-        PlotFormat, typer.Option("--plot-format", help="Format of the plot written with --out.")
-    ] = PlotFormat.png,
+    plot_format: PlotFormatOption = PlotFormat.png,
 ) -> None:
     """Identify the wheelset's modes and the fitted absorbers from the [[measurements]] of FILE.
 

@@ -12,6 +12,7 @@ from dvatool.cli.common import (
     ConfigPath,
     OutOption,
     PlotFormat,
+    PlotFormatOption,
     StrictOption,
     guarded,
     load_or_exit,
@@ -57,9 +58,7 @@ def modes(
         typer.Option("--max-frequency", help="Only the modes up to this frequency [Hz]."),
     ] = None,
     out: OutOption = None,
-    plot_format: Annotated[
-        PlotFormat, typer.Option("--plot-format", help="Format of the plot written with --out.")
-    ] = PlotFormat.png,
+    plot_format: PlotFormatOption = PlotFormat.png,
     strict: StrictOption = False,
 ) -> None:
     """Print the torsion modes of FILE: frequency, damping, modal inertia, shape and effective

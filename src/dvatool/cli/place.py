@@ -11,6 +11,7 @@ from dvatool.cli.common import (
     FormatOption,
     OutOption,
     PlotFormat,
+    PlotFormatOption,
     fail_input,
     guarded,
     load_or_exit,
@@ -86,9 +87,7 @@ def place(
     ] = False,
     format: FormatOption = OutputFormat.table,
     out: OutOption = None,
-    plot_format: Annotated[
-        PlotFormat, typer.Option("--plot-format", help="Format of the plot written with --out.")
-    ] = PlotFormat.png,
+    plot_format: PlotFormatOption = PlotFormat.png,
 ) -> None:
     """Where should each absorber of FILE go: every candidate station compared.
 

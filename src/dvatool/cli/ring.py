@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Annotated
-
-import typer
-
 from dvatool.cli.common import (
     ConfigPath,
     FormatOption,
     OutOption,
     PlotFormat,
+    PlotFormatOption,
     StrictOption,
     guarded,
     load_or_exit,
@@ -27,9 +24,7 @@ def ring(
     materials: MaterialsOption = None,
     format: FormatOption = OutputFormat.table,
     out: OutOption = None,
-    plot_format: Annotated[
-        PlotFormat, typer.Option("--plot-format", help="Format of the plots written with --out.")
-    ] = PlotFormat.png,
+    plot_format: PlotFormatOption = PlotFormat.png,
     strict: StrictOption = False,
 ) -> None:
     """Size the viscoelastic ring of every absorber with an [absorbers.ring] section of FILE.

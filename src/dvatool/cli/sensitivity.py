@@ -14,6 +14,7 @@ from dvatool.cli.common import (
     FormatOption,
     OutOption,
     PlotFormat,
+    PlotFormatOption,
     StrictOption,
     fail_input,
     guarded,
@@ -153,9 +154,7 @@ def sensitivity(
     ] = 0,
     format: FormatOption = OutputFormat.table,
     out: OutOption = None,
-    plot_format: Annotated[
-        PlotFormat, typer.Option("--plot-format", help="Format of the plot written with --out.")
-    ] = PlotFormat.png,
+    plot_format: PlotFormatOption = PlotFormat.png,
     strict: StrictOption = False,
 ) -> None:
     """Mistuning of a designed absorber: how its attenuation changes when one or two
@@ -222,10 +221,11 @@ def _parameters(
 
 def _study(config: Config, name: str, mode: int | None, absorber: str | None) -> Study:
     """The study of the config's realised rings (with [absorbers.ring]) or of its design."""
+    from dvatool.config import has_rings
     from dvatool.design.run import run_design
     from dvatool.sensitivity.study import SensitivityError, make_study, ring_study
 
-    if any(getattr(a, "ring", None) is not None for a in config.absorbers):
+    if has_rings(config):
         from dvatool.cli.ring import _library
 
         library = _library(config, [], name)

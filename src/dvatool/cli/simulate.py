@@ -11,6 +11,7 @@ from typing import Annotated
 import typer
 
 from dvatool.cli.common import (
+    FormatOption,
     StrictOption,
     guarded,
     info,
@@ -41,9 +42,7 @@ def simulate(
         AbsorberCases,
         typer.Option("--absorbers", "-a", help="Run without (off), with (on) or both."),
     ] = AbsorberCases.both,
-    format: Annotated[
-        OutputFormat, typer.Option("--format", "-f", help="Output on stdout.", case_sensitive=False)
-    ] = OutputFormat.table,
+    format: FormatOption = OutputFormat.table,
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="Folder for histories, plots, results.")
     ] = None,

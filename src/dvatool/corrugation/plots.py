@@ -11,13 +11,13 @@ import numpy as np
 
 from dvatool.corrugation.growth import DAYS_PER_MONTH, amplitude_after
 from dvatool.io.plotting import _plain_log_ticks, _pyplot, db
+from dvatool.model.wheelset import TWO_PI
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from dvatool.corrugation.run import CorrugationResult
 
-TWO_PI = 2.0 * np.pi
 WIDE_BAND_HZ = (10.0, 2000.0)  # Figures 1 and 2: track, P2, sleeper and contact resonances
 
 

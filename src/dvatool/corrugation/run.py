@@ -31,6 +31,7 @@ from dvatool.corrugation.track import (
     wheel_vertical_receptance,
 )
 from dvatool.io.problems import ConfigError, Problem
+from dvatool.model.wheelset import TWO_PI
 from dvatool.wheelrail.contact import HertzContact, hertz_contact
 from dvatool.wheelrail.creep import (
     CreepForce,
@@ -40,7 +41,6 @@ from dvatool.wheelrail.creep import (
     kalker_c11,
 )
 
-TWO_PI = 2.0 * np.pi
 DEFAULT_FREQUENCY = (10.0, 300.0, 2901)  # Hz: LO, HI, N (0.1 Hz steps)
 REQUIRED_SECTIONS = ("operation", "vehicle", "track", "wear")
 

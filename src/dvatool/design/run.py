@@ -24,7 +24,7 @@ from dvatool.design.absorber import (
     stations_of,
     worst_station,
 )
-from dvatool.design.schema import OPTIMISING_METHODS
+from dvatool.design.schema import OPTIMISING_METHODS, absorber_name
 from dvatool.io.problems import ConfigError, Problem
 from dvatool.model.schema import config_stations, default_response_station
 from dvatool.model.wheelset import TWO_PI, Shaft, TorsionModel, modal_model, shaft_line_model
@@ -79,7 +79,7 @@ def response_stations(config: Config) -> list[str]:
     given = config.wheelset.response_station
     if given is None:
         return [default_response_station(config_stations(config))]
-    return [given] if isinstance(given, str) else list(given)
+    return stations_of(given)
 
 
 def response_station(config: Config) -> str:
@@ -137,7 +137,7 @@ def design_absorbers(
                 f'{1 / ratio**2:.0f} times heavier than at "{best}"'
             )
         m_eff = model.effective_inertia(spec.mode, spec.station)
-        name = spec.name or f"A{i + 1}"
+        name = absorber_name(spec, i)
         if spec.method == "den-hartog" or spec.method in OPTIMISING_METHODS:
             ja, ka, ca = equal_peak_design(m_eff, model.frequencies_hz[k], spec.inertia_ratio)
             loss = 0.0

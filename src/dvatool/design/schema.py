@@ -68,7 +68,7 @@ def absorber_problems(config: Config, stations: list[str]) -> list[Problem]:
                     f"stations are {', '.join(stations)}",
                 )
             )
-        name = a.name or f"A{i + 1}"
+        name = absorber_name(a, i)
         if name in names:
             out.append(
                 Problem(
@@ -161,3 +161,14 @@ def optimisation_problems(a: AbsorberSpec, where: str) -> list[Problem]:
                 )
             )
     return out
+
+
+def absorber_name(spec: AbsorberSpec, index: int) -> str:
+    """An ``[[absorbers]]`` entry's name: its ``name``, else ``A<index + 1>`` (what every
+    command calls it)."""
+    return spec.name or f"A{index + 1}"
+
+
+def absorber_names(config: Config) -> list[str]:
+    """The name of every ``[[absorbers]]`` entry (:func:`absorber_name`)."""
+    return [absorber_name(a, i) for i, a in enumerate(config.absorbers)]

@@ -29,7 +29,8 @@ import numpy as np
 from scipy.optimize import least_squares
 from scipy.signal import find_peaks
 
-TWO_PI = 2.0 * np.pi
+from dvatool.model.wheelset import TWO_PI
+
 MAX_MODES = 8  # at most this many peaks are tried by the automatic mode count
 TOL = 1e-12  # least_squares ftol, xtol, gtol: noise-free data come back to round-off
 

@@ -20,12 +20,11 @@ from scipy.interpolate import CubicSpline
 from dvatool.io.render import Column, Table
 from dvatool.measurements.data import Measurement
 from dvatool.model.peaks import find_resonance_peak, smallest_damping_ratio
+from dvatool.model.wheelset import TWO_PI
 
 if TYPE_CHECKING:
     from dvatool.design.report import DesignReport
     from dvatool.design.run import DesignResult
-
-TWO_PI = 2.0 * np.pi
 
 
 @dataclass(frozen=True)

@@ -11,11 +11,10 @@ import numpy as np
 from dvatool.io.problems import ConfigError, Problem
 from dvatool.measurements.quantities import to_receptance
 from dvatool.measurements.readers import FrequencyResponse, MeasurementFileError, read_csv, read_uff
+from dvatool.model.wheelset import TWO_PI
 
 if TYPE_CHECKING:
     from dvatool.config import Config
-
-TWO_PI = 2.0 * np.pi
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from dvatool.design.schema import absorber_names
 from dvatool.io.fields import Section, Text
 from dvatool.io.problems import Problem, did_you_mean
 from dvatool.measurements.quantities import Quantity
@@ -23,11 +24,6 @@ class MeasurementSpec(Section):
     station: Text  # measured and excited there (a driving point)
     quantity: Quantity = "rolling-receptance"
     absorbers: list[Text] = []  # names of the [[absorbers]] fitted during the test
-
-
-def absorber_names(config: Config) -> list[str]:
-    """The name of every ``[[absorbers]]`` entry (``A<i+1>`` when it has none)."""
-    return [a.name or f"A{i + 1}" for i, a in enumerate(config.absorbers)]
 
 
 def measurement_stations(config: Config) -> list[str]:

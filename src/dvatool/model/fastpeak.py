@@ -35,6 +35,7 @@ from dvatool.model.poles import (
     poles_near_band,
     positive_frequency_poles,
     reduced_coupled_poles,
+    replace_rows,
     ring_poles,
     track_poles,
 )
@@ -366,12 +367,7 @@ def band_peaks(
         fallback = int(bad.size)
         if bad.size:
             exact = exact_poles(system, batch.rows(bad), 2.0 * float(np.max(hi)))
-            width = max(poles.shape[1], exact.shape[1])
-            merged = np.full((n, width), np.nan + 0j)
-            merged[:, : poles.shape[1]] = poles
-            merged[bad] = np.nan
-            merged[bad, : exact.shape[1]] = exact
-            poles = merged
+            poles = replace_rows(poles, bad, exact)
     starts = None
     if seeds is not None and batch.inertia.shape[1] > 0:
         starts = np.full(poles.shape, np.nan)

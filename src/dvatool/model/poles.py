@@ -290,12 +290,7 @@ def reduced_coupled_poles(system: PeakSystem, batch: DesignBatch, upto: float) -
     bad = np.flatnonzero(~ok)
     if bad.size:
         full = positive_frequency_poles(coupled_poles(system, batch.rows(bad)), scale)
-        width = max(exact.shape[1], full.shape[1])
-        merged = np.full((n, width), np.nan + 0j)
-        merged[:, : exact.shape[1]] = exact
-        merged[bad] = np.nan
-        merged[bad, : full.shape[1]] = full
-        exact = merged
+        exact = replace_rows(exact, bad, full)
     return _window(exact, upto)
 
 
@@ -384,6 +379,17 @@ def pole_jacobian(system: PeakSystem, nominal: DesignBatch, poles: np.ndarray) -
             jac[4 * na + nm + k, j] = wk[k] * (-zk[k] / root + 1j) if root > 0 else 0.0
     jac[~np.isfinite(jac)] = 0.0
     return jac
+
+
+def replace_rows(poles: np.ndarray, rows: np.ndarray, new: np.ndarray) -> np.ndarray:
+    """``poles`` (n, m) with the designs ``rows`` replaced by ``new`` (len(rows), m'): both
+    NaN-padded to the wider of m and m'. [rad/s]"""
+    width = max(poles.shape[1], new.shape[1])
+    merged = np.full((poles.shape[0], width), np.nan + 0j)
+    merged[:, : poles.shape[1]] = poles
+    merged[rows] = np.nan
+    merged[rows, : new.shape[1]] = new
+    return merged
 
 
 def exact_poles(system: PeakSystem, batch: DesignBatch, upto: float) -> np.ndarray:

@@ -38,6 +38,7 @@ from dvatool.design.run import (
     evaluate,
     response_stations,
 )
+from dvatool.design.schema import absorber_name, absorber_names
 from dvatool.io.problems import ConfigError, Problem
 from dvatool.model.wheelset import TorsionModel
 
@@ -142,7 +143,7 @@ def candidate_config(config: Config, moves: dict[int, tuple[str, float, float]])
     specs = list(config.absorbers)
     for i, (station, inertia, m_eff) in moves.items():
         spec = specs[i]
-        update: dict[str, object] = {"station": station, "name": spec.name or f"A{i + 1}"}
+        update: dict[str, object] = {"station": station, "name": absorber_name(spec, i)}
         if spec.method == "given" and spec.inertia is not None:
             update["inertia"] = inertia
         else:
@@ -202,7 +203,7 @@ def _inertia(
     rule: InertiaRule, config: Config, model: TorsionModel, i: int, station: str, designed: float
 ) -> float:
     spec = config.absorbers[i]
-    name = spec.name or f"A{i + 1}"
+    name = absorber_name(spec, i)
     if rule.kind == "given":
         return float(rule.inertia.get(name, rule.inertia.get("", designed)))
     if rule.kind == "ratio" and (spec.method != "given" or spec.inertia is None):
@@ -239,7 +240,7 @@ def run_placement(
     warnings: list[str] = []
     placements: list[AbsorberPlacement] = []
     for i, spec in enumerate(config.absorbers):
-        name = spec.name or f"A{i + 1}"
+        name = absorber_name(spec, i)
         found: list[Candidate] = []
         for station in candidates:
             found.append(
@@ -284,7 +285,7 @@ def _check_inputs(
             problems.append(
                 Problem("--stations", f'unknown station "{s}"; stations are {", ".join(known)}')
             )
-    names = [a.name or f"A{i + 1}" for i, a in enumerate(config.absorbers)]
+    names = absorber_names(config)
     for key in rule.inertia:
         if key and key not in names:
             problems.append(
@@ -326,7 +327,7 @@ def _candidate(
     inertia = _inertia(rule, config, model, i, station, designed)
     moved = candidate_config(config, {i: (station, inertia, m_eff)})
     result = _run(moved, model, file, memo)
-    name = spec.name or f"A{i + 1}"
+    name = absorber_name(spec, i)
     warnings += [f"{name} at {station}: {w}" for w in result.warnings]
     worst, by_station = _figures(result)
     change = {

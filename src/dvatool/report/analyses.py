@@ -14,6 +14,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from dvatool.config import has_rings, has_scatter
+
 if TYPE_CHECKING:
     from dvatool.config import Config
     from dvatool.corrugation.run import CorrugationResult
@@ -26,19 +28,6 @@ if TYPE_CHECKING:
 # the defaults of the commands whose results a report shows (the tests compare with them)
 FIGURE8_RANGE = (0.5, 1.5)  # dvatool sensitivity --parameter inertia: --range default
 CORRUGATION_INERTIA_RATIOS = (0.0, 0.05, 11)  # dvatool corrugation --inertia-ratio default
-
-
-def has_rings(config: Config) -> bool:
-    """The config realises an absorber as a viscoelastic ring (``[absorbers.ring]``)."""
-    return any(getattr(a, "ring", None) is not None for a in config.absorbers)
-
-
-def has_scatter(config: Config) -> bool:
-    """The config gives a Monte Carlo scatter (``[sensitivity.scatter]`` with a parameter)."""
-    spec = config.sensitivity
-    return spec is not None and any(
-        getattr(spec.scatter, k) is not None for k in type(spec.scatter).model_fields
-    )
 
 
 def threshold_db(config: Config) -> float:

@@ -27,11 +27,11 @@ VERDICTS = {"error": "error", "fail": "fail", "not_run": "not run", "pass": "pas
 
 def figure_text(name: str, value: float | None) -> str:
     """A figure as printed in a report: dB to 0.01 dB, a yield to 4 decimals, else 4 digits."""
-    from dvatool.criteria import CRITERIA
+    from dvatool.criteria import figure_unit
 
     if value is None:
         return "-"
-    unit = next((c.unit for c in CRITERIA.values() if c.figure == name.split("[")[0]), "")
+    unit = figure_unit(name)
     if unit == "dB":
         return f"{value:.2f}"
     if name == "yield":

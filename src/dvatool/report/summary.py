@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 from markupsafe import Markup, escape
 
+from dvatool.criteria import figure_unit
 from dvatool.io.render import Column, Table
 from dvatool.report.analyses import Analyses, has_rings
 from dvatool.report.sections import (
@@ -56,13 +57,6 @@ def warnings(analyses: Analyses) -> list[str]:
     if corrugation is not None:
         out += corrugation.warnings
     return list(dict.fromkeys(out))
-
-
-def _figure_unit(name: str) -> str:
-    from dvatool.criteria import CRITERIA
-
-    base = name.split("[")[0]
-    return next((c.unit for c in CRITERIA.values() if c.figure == base), "")
 
 
 def _summary(analyses: Analyses) -> list[Block]:
@@ -143,7 +137,7 @@ def _summary(analyses: Analyses) -> list[Block]:
                         {
                             "figure": k,
                             "value": figure_text(k, figures[k]),
-                            "unit": _figure_unit(k) or "-",
+                            "unit": figure_unit(k) or "-",
                         }
                         for k in sorted(figures, key=_natural)
                     ],

@@ -31,6 +31,7 @@ import numpy as np
 from dvatool.design.absorber import Absorber, rolling_receptance_with
 from dvatool.materials.models import Material
 from dvatool.materials.spring import MaterialSpring
+from dvatool.model.complexmath import complex_of_parts
 from dvatool.model.peaks import (
     band_edges,
     golden_section_max,
@@ -475,13 +476,8 @@ class RingSpring:
     ) -> np.ndarray:
         """k*(omega, T) for the batch's k_a, c_a. [N m/rad]"""
         sp, lp = self.parts(omega, temperature)
-        storage, loss = stiffness * sp, (damping * self.omega_a) * lp
-        # filled in place, without the temporaries of ``storage + 1j * loss`` (the fast peak
-        # finder's inner loop)
-        out = np.empty(np.broadcast_shapes(np.shape(storage), np.shape(loss)), dtype=complex)
-        out.real = storage
-        out.imag = loss
-        return out
+        # without the temporaries of ``storage + 1j * loss`` (the fast peak finder's inner loop)
+        return complex_of_parts(stiffness * sp, (damping * self.omega_a) * lp)
 
 
 def receptance_with_rings(

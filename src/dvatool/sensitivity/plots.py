@@ -11,12 +11,13 @@ import numpy as np
 
 from dvatool.io.plotting import _pyplot, wrap_title
 from dvatool.sensitivity.report import change_percent
+from dvatool.sensitivity.study import nominal_value
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
     from dvatool.sensitivity.run import MonteCarlo, Sweep
-    from dvatool.sensitivity.study import Parameter
+    from dvatool.sensitivity.study import Parameter, Study
 
 
 def _axis_label(p: Parameter) -> str:
@@ -25,14 +26,9 @@ def _axis_label(p: Parameter) -> str:
     return f"{p.label} [{p.unit}]"
 
 
-def _design_x(p: Parameter, study=None) -> float:
-    if p.relative:
-        return 0.0
-    if study is not None:
-        from dvatool.sensitivity.study import nominal_value
-
-        return nominal_value(study, p)
-    return p.nominal
+def _design_x(p: Parameter, study: Study) -> float:
+    """The design point on ``p``'s axis: 0 % change, or the nominal value in ``p.unit``."""
+    return 0.0 if p.relative else nominal_value(study, p)
 
 
 def plot_sweep(sweep: Sweep) -> Figure:

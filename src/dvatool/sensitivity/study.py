@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from dvatool.design.absorber import Absorber
+from dvatool.design.absorber import Absorber, absorber_arrays
 from dvatool.model.design_batch import DesignBatch, PeakSystem
 from dvatool.model.fastpeak import PoleSeeds, pole_seeds
 from dvatool.model.wheelset import TWO_PI, TorsionModel
@@ -84,14 +84,7 @@ class Study:
 
     def batch(self, n: int) -> DesignBatch:
         """n copies of the nominal design."""
-        return DesignBatch(
-            **{
-                name: None
-                if getattr(self.nominal, name) is None
-                else np.repeat(getattr(self.nominal, name), n, axis=0)
-                for name in DesignBatch.__dataclass_fields__
-            }
-        )
+        return self.nominal.rows(np.zeros(n, dtype=int))
 
 
 def make_study(
@@ -133,7 +126,7 @@ def make_study(
             f"no absorber is tuned to mode {mode} "
             f"(absorbers' modes: {', '.join(str(a.mode) for a in absorbers)})"
         )
-    stations = [model.station_index(a.station) for a in absorbers]
+    stations, inertia, stiffness, damping, loss_factor = absorber_arrays(model, absorbers)
     system = PeakSystem.from_model(model, model.station_index(station), stations)
     rings = springs is not None and any(sp is not None for sp in springs)
     if rings:
@@ -141,10 +134,10 @@ def make_study(
             raise SensitivityError("ring springs need the design temperature")
         system = system.with_springs(tuple(springs))
     nominal = DesignBatch(
-        inertia=np.array([[a.inertia for a in absorbers]], dtype=float),
-        stiffness=np.array([[a.stiffness for a in absorbers]], dtype=float),
-        damping=np.array([[a.damping for a in absorbers]], dtype=float),
-        loss_factor=np.array([[a.loss_factor for a in absorbers]], dtype=float),
+        inertia=inertia[None, :],
+        stiffness=stiffness[None, :],
+        damping=damping[None, :],
+        loss_factor=loss_factor[None, :],
         natural_omega=np.asarray(model.omega, dtype=float)[None, :],
         damping_ratio=np.asarray(model.damping_ratios, dtype=float)[None, :],
         temperature=np.array([[float(temperature)]]) if rings else None,
@@ -213,10 +206,11 @@ def ring_study(
     -------
     (study, ring result)
     """
+    from dvatool.design.schema import absorber_name
     from dvatool.ring.run import run_rings
 
     several = [
-        a.name or f"A{i + 1}"
+        absorber_name(a, i)
         for i, a in enumerate(config.absorbers)
         if a.ring is not None and a.ring.count > 1
     ]

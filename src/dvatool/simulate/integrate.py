@@ -242,10 +242,16 @@ class Simulation:
                 progress(k / n_steps)
         return self._history(t_all[::output_stride], out, shaker[::output_stride], n_steps)
 
-    def _table(self, point: OperatingPoint, loads: np.ndarray) -> list[CreepTable]:
+    @staticmethod
+    def creepage_range(point: OperatingPoint) -> tuple[float, float]:
+        """The creepages the creep table covers: the steady ones, widened by 4 times the
+        largest of them (at least 0.05) on both sides. [-]"""
         nu = point.creepage
         span = max(0.05, 4.0 * float(np.max(np.abs(nu))))
-        lo, hi = float(nu.min()) - span, float(nu.max()) + span
+        return float(nu.min()) - span, float(nu.max()) + span
+
+    def _table(self, point: OperatingPoint, loads: np.ndarray) -> list[CreepTable]:
+        lo, hi = self.creepage_range(point)
         out = []
         for i in range(len(self.rig.contacts)):
             n_lo, n_hi = float(loads[:, i].min()), float(loads[:, i].max())
@@ -263,10 +269,8 @@ class Simulation:
             force = point.force[None, :] + z[:, 2 * rig.n_dof :]
         else:
             force = np.asarray(self.creep(nu, loads)[0], dtype=float)
-        span = max(0.05, 4.0 * float(np.max(np.abs(point.creepage))))
-        outside = bool(
-            np.any(nu < point.creepage.min() - span) or np.any(nu > point.creepage.max() + span)
-        )
+        lo, hi = self.creepage_range(point)
+        outside = bool(np.any(nu < lo) or np.any(nu > hi))
         return TimeHistory(
             time=t,
             state=z,

@@ -51,28 +51,23 @@ HAVE_NUMBA = _numba_available()  # installed (whether or not the loop uses it)
 KERNEL = "c" if _ckernel is not None else ("numba" if HAVE_NUMBA else "python")
 
 
-def _table_force(nu, load, nu0, dnu, load0, dload, force, slope):
-    """Creep force from the table at one point: cubic Hermite in nu, linear in load. [N]"""
-    n_nu = force.shape[1]
-    n_load = force.shape[0]
-    s = (nu - nu0) / dnu
+def _cell(s, n):
+    """The table cell of grid coordinate ``s`` on ``n`` points, clamped to the table's ends
+    (below: cell 0 at its start; above: the last cell at its end), and ``s`` - cell."""
     i = int(np.floor(s))
     if i < 0:
         i = 0
         s = 0.0
-    elif i > n_nu - 2:
-        i = n_nu - 2
-        s = float(n_nu - 1)
-    t = s - i
-    p = (load - load0) / dload
-    j = int(np.floor(p))
-    if j < 0:
-        j = 0
-        p = 0.0
-    elif j > n_load - 2:
-        j = n_load - 2
-        p = float(n_load - 1)
-    w = p - j
+    elif i > n - 2:
+        i = n - 2
+        s = float(n - 1)
+    return i, s - i
+
+
+def _table_force(nu, load, nu0, dnu, load0, dload, force, slope):
+    """Creep force from the table at one point: cubic Hermite in nu, linear in load. [N]"""
+    i, t = _cell((nu - nu0) / dnu, force.shape[1])
+    j, w = _cell((load - load0) / dload, force.shape[0])
     t2 = t * t
     t3 = t2 * t
     h00 = 2.0 * t3 - 3.0 * t2 + 1.0
@@ -154,7 +149,7 @@ def compiled_run(kernel: str = "numba") -> Any:
 
         jit = numba.njit(cache=True)
         space = dict(globals())
-        for fun in (_table_force, _residual, _store, _run):
+        for fun in (_cell, _table_force, _residual, _store, _run):
             space[fun.__name__] = jit(types.FunctionType(fun.__code__, space, fun.__name__))
         _COMPILED["run"] = space["_run"]
     return _COMPILED["run"]

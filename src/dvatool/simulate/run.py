@@ -101,11 +101,7 @@ def rig_setup(config: Config, file: str = "<config>") -> RigSetup:
     """Model, absorbers, contacts, excitation and creep law of a config with a ``[rig]``."""
     from dvatool.design.run import build_model, design_absorbers
     from dvatool.simulate.schema import load_transfer
-    from dvatool.wheelrail.creep import (
-        KALKER_CIRCULAR_C22_OVER_C11,
-        CombinedCreepLaw,
-        creep_law_from_spec,
-    )
+    from dvatool.wheelrail.creep import KALKER_CIRCULAR_C22_OVER_C11, creep_law_from_spec
 
     rig = config.rig
     if rig is None:

@@ -255,6 +255,16 @@ class CreepLaw:
         if self.law not in CREEP_LAWS:
             raise ValueError(f"unknown creep law {self.law!r}; expected one of {CREEP_LAWS}")
 
+    def saturated(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """g(x) and g'(x), this law's saturation of the normalised creep force
+        (:func:`saturation` with its adhesion and slip reductions). [-]"""
+        return saturation(
+            self.law,
+            x,
+            adhesion_reduction=self.adhesion_reduction,
+            slip_reduction=self.slip_reduction,
+        )
+
     def creep_stiffness(self, normal_force: np.ndarray) -> np.ndarray:
         """C(N) = C_0 (N / N_0)^(2/3) (Hertz: a b ∝ N^(2/3)). [N]"""
         n = np.maximum(np.asarray(normal_force, dtype=float), 0.0)
@@ -262,9 +272,10 @@ class CreepLaw:
 
     def friction_coefficient(self, creepage: np.ndarray) -> np.ndarray:
         """mu(nu) (:func:`falling_friction`). [-]"""
-        return self._mu(creepage)[0]
+        return self.friction_and_slope(creepage)[0]
 
-    def _mu(self, creepage: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def friction_and_slope(self, creepage: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """mu(nu) and d mu / d nu (:func:`falling_friction`). [-]"""
         return falling_friction(
             creepage,
             friction=self.friction,
@@ -281,14 +292,9 @@ class CreepLaw:
         loaded = n > 0.0
         n_safe = np.where(loaded, n, 1.0)
         c = self.creep_stiffness(n_safe)
-        mu, dmu = self._mu(nu)
+        mu, dmu = self.friction_and_slope(nu)
         x = c * nu / (mu * n_safe)
-        g, dg = saturation(
-            self.law,
-            x,
-            adhesion_reduction=self.adhesion_reduction,
-            slip_reduction=self.slip_reduction,
-        )
+        g, dg = self.saturated(x)
         force = mu * n_safe * g
         rest = g - x * dg
         beta = c * dg + n_safe * dmu * rest
@@ -422,14 +428,9 @@ class CombinedCreepLaw:
         moving = q > 0.0
         nu_safe = np.where(moving, nu, 1.0)
         q_safe = np.where(moving, q, 1.0)
-        mu, dmu = law._mu(nu)
+        mu, dmu = law.friction_and_slope(nu)
         x = q / (mu * n_safe)
-        g, dg = saturation(
-            law.law,
-            x,
-            adhesion_reduction=law.adhesion_reduction,
-            slip_reduction=law.slip_reduction,
-        )
+        g, dg = law.saturated(x)
         force = mu * n_safe * g
         rest = g - x * dg
         nus = (nx, ny)
@@ -448,12 +449,7 @@ class CombinedCreepLaw:
                 delta = 1.0 if i == j else 0.0
                 jac[..., i, j] = d_f[j] * d[i] + force * ks[j] * (delta - d[i] * d[j]) / w_norm
         # at zero creepage: Kalker's diagonal slopes g'(0) C (the limit along each axis)
-        g0 = saturation(
-            law.law,
-            np.zeros(1),
-            adhesion_reduction=law.adhesion_reduction,
-            slip_reduction=law.slip_reduction,
-        )[1][0]
+        g0 = law.saturated(np.zeros(1))[1][0]
         still = ~moving
         jac[..., 0, 0] = np.where(still, g0 * cx, jac[..., 0, 0])
         jac[..., 1, 1] = np.where(still, g0 * cy, jac[..., 1, 1])
