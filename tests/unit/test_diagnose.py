@@ -110,3 +110,135 @@ def test_bad_input_is_one_line_exit_2(args, message):
 def test_no_speed_without_operation():
     res = run("configs/metro_wheelset.toml", "-l", "0.1")
     assert res.exit_code == 2 and "--speed" in res.stderr
+
+
+# --------------------------------------------------------------------------------------------
+# --roughness: a measured roughness (docs/diagnose.md "From a measured roughness")
+# --------------------------------------------------------------------------------------------
+
+RECORD = "examples/roughness/metro_low_rail.csv"
+BANDS = "examples/roughness/metro_low_rail_bands.csv"
+
+
+def _diagnose(*args):
+    return runner.invoke(app, ["diagnose", CONFIG, *args])
+
+
+def test_roughness_record_peaks_are_found_and_attributed():
+    r = _diagnose("--roughness", RECORD, "--speed", "10", "--format", "json")
+    assert r.exit_code == 0, r.output
+    d = json.loads(r.stdout)
+    peaks = d["roughness"]["peaks"]
+    # the synthetic record: 0.1676 m (20 um), 0.0665 m (5 um), the first's harmonic (4 um)
+    assert [round(p["wavelength_m"], 3) for p in peaks] == [0.168, 0.067, 0.084]
+    assert [round(1e6 * p["amplitude_m"]) for p in peaks] == [20, 5, 4]
+    assert peaks[2]["harmonic"] == 2 and peaks[0]["harmonic"] is None
+    found = [w for w in d["wavelengths"] if w["source"] == "roughness"]
+    assert [(w["candidates"][0]["kind"], w["candidates"][0]["mode"]) for w in found[:2]] == [
+        ("torsion", 1),
+        ("bending-antisymmetric", 2),
+    ]
+    assert "a torsional absorber addresses this corrugation" in found[0]["verdict"]
+    assert found[2]["verdict"].startswith("Harmonic 2 of the 0.1676 m corrugation")
+
+
+def test_roughness_with_given_wavelengths_and_out_files(tmp_path):
+    r = _diagnose(
+        "--roughness", RECORD, "--wavelength", "0.1", "--speed", "10", "--out", str(tmp_path)
+    )
+    assert r.exit_code == 0, r.output
+    names = {p.name for p in tmp_path.iterdir()}
+    assert {
+        "diagnose.json",
+        "roughness_peaks.csv",
+        "roughness_bands.csv",
+        "roughness_psd.csv",
+        "roughness.png",
+    } <= names
+    d = json.loads((tmp_path / "diagnose.json").read_text())
+    assert [w["source"] for w in d["wavelengths"]] == [
+        "given",
+        "roughness",
+        "roughness",
+        "roughness",
+    ]
+
+
+def test_roughness_band_spectrum_warns_of_its_resolution():
+    r = _diagnose("--roughness", BANDS, "--speed", "10", "--format", "json")
+    assert r.exit_code == 0, r.output
+    d = json.loads(r.stdout)
+    assert d["roughness"]["form"] == "spectrum"
+    top = d["wavelengths"][0]["candidates"][0]
+    assert (top["kind"], top["mode"]) == ("torsion", 1)
+    assert "band spectrum fixes a wavelength to ±12 %" in r.stderr
+
+
+def _write(tmp_path, text, name="r.csv"):
+    p = tmp_path / name
+    p.write_text(text)
+    return str(p)
+
+
+def _record(x, r):
+    return "distance_m,roughness_m\n" + "".join(
+        f"{a:.6f},{b:.6e}\n" for a, b in zip(x, r, strict=True)
+    )
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("distance,roughness\n0,1\n", "expected the columns distance_m, roughness_m or"),
+        ("distance_m,roughness_m\n" + "0,1e-6\n" * 3, "3 points: a record needs at least 256"),
+        (
+            _record(np.arange(300) * 1e-3, np.zeros(300)).replace("0.005000,", "0.005000x,"),
+            "line 7: not a number: '0.005000x'",
+        ),
+        (
+            _record(np.r_[np.arange(150), np.arange(151, 301)] * 1e-3, np.zeros(300)),
+            "distance_m: not uniformly sampled",
+        ),
+        (
+            _record(np.arange(300) * 1e-3, np.zeros(300)).replace(
+                "0.010000,0.000000e+00", "0.010000,nan"
+            ),
+            "roughness_m is not finite",
+        ),
+        ("distance_m;roughness_m\n0,0;1\n", "';'-delimited"),
+    ],
+)
+def test_a_bad_roughness_file_is_one_line_naming_it(tmp_path, text, expected):
+    path = _write(tmp_path, text)
+    r = _diagnose("--roughness", path, "--speed", "10")
+    assert r.exit_code == 2
+    assert expected in r.stderr and path in r.stderr
+    assert "Traceback" not in r.output
+
+
+def test_roughness_usage_errors():
+    r = _diagnose("--speed", "10")
+    assert r.exit_code == 2 and "give --wavelength" in r.stderr
+    r = _diagnose("--roughness", "nope.csv", "--speed", "10")
+    assert r.exit_code == 2 and "nope.csv: no such file" in r.stderr
+    r = _diagnose("--roughness", RECORD, "--speed", "10,12")
+    assert r.exit_code == 2 and "at one speed" in r.stderr
+
+
+def test_roughness_in_microns_is_a_warning_and_strict_an_error(tmp_path):
+    x = np.arange(2000) * 1e-3
+    path = _write(tmp_path, _record(x, 20.0 * np.sin(2 * np.pi * x / 0.1)))
+    r = _diagnose("--roughness", path, "--speed", "10")
+    assert r.exit_code == 0 and "is it in um (x 1e-6)?" in r.stderr
+    r = _diagnose("--roughness", path, "--speed", "10", "--strict")
+    assert r.exit_code == 2 and "is it in um (x 1e-6)? (--strict)" in r.stderr
+
+
+def test_flat_roughness_has_nothing_to_attribute(tmp_path):
+    rng = np.random.default_rng(7)
+    x = np.arange(20000) * 1e-3
+    path = _write(tmp_path, _record(x, 1e-6 * rng.standard_normal(x.size)))
+    r = _diagnose("--roughness", path, "--speed", "10", "--format", "json")
+    assert r.exit_code == 0, r.output
+    assert json.loads(r.stdout)["wavelengths"] == []
+    assert "no corrugation to attribute" in r.stderr

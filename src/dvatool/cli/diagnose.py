@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Annotated
 
 import typer
@@ -53,11 +54,14 @@ def pair_up(wavelengths: list[float], speeds: list[float]) -> list[tuple[float, 
 def diagnose(
     file: ConfigPath,
     wavelength: Annotated[
-        str,
+        str | None,
         typer.Option(
-            "--wavelength", "-l", help="Measured corrugation wavelength(s) [m], L[,L...]."
+            "--wavelength",
+            "-l",
+            help="Measured corrugation wavelength(s) [m], L[,L...].",
+            show_default=False,
         ),
-    ],
+    ] = None,
     speed: Annotated[
         str | None,
         typer.Option(
@@ -67,6 +71,24 @@ def diagnose(
             show_default=False,
         ),
     ] = None,
+    roughness: Annotated[
+        Path | None,
+        typer.Option(
+            "--roughness",
+            "-r",
+            help="A measured rail roughness, CSV: a record (distance_m, roughness_m [m]) or a "
+            "band spectrum (wavelength_m, level_db [dB re 1 um]); its peaks are diagnosed.",
+            show_default=False,
+        ),
+    ] = None,
+    prominence: Annotated[
+        float,
+        typer.Option(
+            "--prominence",
+            help="Least excess of a roughness peak over its background [dB].",
+            min=0.0,
+        ),
+    ] = 6.0,
     format: FormatOption = OutputFormat.table,
     out: OutOption = None,
     strict: StrictOption = False,
@@ -77,16 +99,20 @@ def diagnose(
     torsional absorber addresses it.
 
     Ranked by the growth model (seed Eq. 16) when FILE has [operation], [vehicle], [track] and
-    [wear], by nearness otherwise (docs/diagnose.md). --out DIR writes diagnose.json and one CSV
-    per wavelength.
+    [wear], by nearness otherwise (docs/diagnose.md). --roughness FILE finds the wavelengths
+    that stand out of a measured roughness and diagnoses each. --out DIR writes diagnose.json,
+    one CSV per table and, with --roughness, the roughness spectrum and its plot.
     """
     problems = []
     wavelengths: list[float] = []
     speeds: list[float] = []
-    try:
-        wavelengths = parse_list(wavelength, "--wavelength", "m")
-    except ValueError as exc:
-        problems.append(str(exc))
+    if wavelength is None and roughness is None:
+        problems.append("give --wavelength L[,L...] [m] or --roughness FILE (or both)")
+    if wavelength is not None:
+        try:
+            wavelengths = parse_list(wavelength, "--wavelength", "m")
+        except ValueError as exc:
+            problems.append(str(exc))
     if speed is not None:
         try:
             speeds = parse_list(speed, "--speed", "m/s")
@@ -99,12 +125,27 @@ def diagnose(
         if ev.config.operation is None:
             fail_input([f"{file}: no [operation] speed: give --speed V [m/s]"])
         speeds = [ev.config.operation.speed]
-    try:
-        pairs = pair_up(wavelengths, speeds)
-    except ValueError as exc:
-        fail_input([str(exc)])
-    options = {"wavelengths": [p[0] for p in pairs], "speeds": [p[1] for p in pairs]}
-    run_or_exit(ev, "diagnose", **options)
+    if roughness is not None and len(speeds) != 1:
+        fail_input(
+            [
+                f"--speed: a roughness record is diagnosed at one speed, the line's (got "
+                f"{len(speeds)} speeds)"
+            ]
+        )
+    pairs: list[tuple[float, float]] = []
+    if wavelengths:
+        try:
+            pairs = pair_up(wavelengths, speeds)
+        except ValueError as exc:
+            fail_input([str(exc)])
+    options: dict = {"wavelengths": [p[0] for p in pairs], "speeds": [p[1] for p in pairs]}
+    if roughness is not None:
+        options |= {
+            "roughness": str(roughness),
+            "roughness_speed": speeds[0],
+            "prominence_db": prominence,
+        }
+    run_or_exit(ev, "diagnose", strict=strict, **options)
     if out is not None:
         from dvatool.io.files import OutputOptions
 

@@ -15,15 +15,43 @@ if TYPE_CHECKING:
     from dvatool.evaluation import Evaluation
 
 
-def _run(ev: Evaluation, wavelengths: Any = (), speeds: Any = ()) -> DiagnoseResult:
+def _run(
+    ev: Evaluation,
+    wavelengths: Any = (),
+    speeds: Any = (),
+    roughness: Any = None,
+    roughness_speed: Any = None,
+    prominence_db: Any = None,
+) -> DiagnoseResult:
     """``wavelengths`` [m] and ``speeds`` [m/s], pairwise (as ``--wavelength`` and
-    ``--speed`` after pairing)."""
+    ``--speed`` after pairing); ``roughness``: a roughness file (``--roughness``) whose peaks
+    are diagnosed at ``roughness_speed`` [m/s], found with ``prominence_db`` [dB]."""
     from dvatool.diagnose.run import run_diagnose
     from dvatool.io.problems import ConfigError, Problem
 
-    if len(wavelengths) == 0:
-        raise ConfigError(ev.file, [Problem("diagnose", "no wavelength given (--wavelength)")])
-    return run_diagnose(ev.config, ev.file, list(wavelengths), list(speeds), design=ev.design)
+    if len(wavelengths) == 0 and roughness is None:
+        raise ConfigError(
+            ev.file, [Problem("diagnose", "no wavelength given (--wavelength or --roughness)")]
+        )
+    spectrum = None
+    if roughness is not None:
+        from dvatool.diagnose.roughness import PROMINENCE_DB, RoughnessFileError, roughness_spectrum
+
+        try:
+            spectrum = roughness_spectrum(
+                roughness, prominence_db=PROMINENCE_DB if prominence_db is None else prominence_db
+            )
+        except RoughnessFileError as exc:
+            raise ConfigError(str(roughness), [Problem("", p) for p in exc.problems]) from None
+    return run_diagnose(
+        ev.config,
+        ev.file,
+        list(wavelengths),
+        list(speeds),
+        design=ev.design,
+        roughness=spectrum,
+        roughness_speed=roughness_speed,
+    )
 
 
 def _report(result: DiagnoseResult, ev: Evaluation) -> Any:
@@ -33,10 +61,23 @@ def _report(result: DiagnoseResult, ev: Evaluation) -> Any:
 
 
 def _outputs(result: DiagnoseResult, options: Any, ev: Evaluation) -> dict[str, bytes]:
+    """``diagnose.json``, one CSV per table; with ``--roughness`` also ``roughness_bands.csv``,
+    ``roughness_psd.csv`` (a record) and, with plots, ``roughness.<fmt>``."""
     from dvatool.diagnose.report import DiagnoseReport
-    from dvatool.io.render import report_files
+    from dvatool.io.render import report_files, tables_to_csv
 
-    return report_files(DiagnoseReport(result), "diagnose")
+    report = DiagnoseReport(result)
+    files = report_files(report, "diagnose")
+    if result.roughness is not None:
+        for name, table in report.roughness_tables().items():
+            files[f"{name}.csv"] = tables_to_csv([table]).encode()
+        if getattr(options, "plots", False):
+            from dvatool.diagnose.plots import plot_roughness
+            from dvatool.io.files import figure_bytes
+
+            fmt = options.plot_format
+            files[f"roughness.{fmt}"] = figure_bytes(plot_roughness(result), fmt)
+    return files
 
 
 ANALYSES = (

@@ -81,6 +81,8 @@ class Diagnosis:
     growth: float | None = None  # Re G at the measured frequency, worst contact, without
     growth_with: float | None = None  # the same with the absorbers
     verdict: str = ""
+    source: str = "given"  # "given" (--wavelength) or "roughness" (a peak of --roughness)
+    remark: str = ""  # e.g. a roughness peak that is a harmonic of a stronger one
 
 
 @dataclass(frozen=True)
@@ -91,6 +93,12 @@ class DiagnoseResult:
     growth_model: bool
     bending: bool
     warnings: list[str] = field(default_factory=list)
+    roughness: Any = None  # the measured roughness' RoughnessSpectrum (--roughness), or None
+
+    @property
+    def flags(self) -> list[str]:
+        """Likely unit slips in the roughness file (``--strict`` makes them errors)."""
+        return [] if self.roughness is None else list(self.roughness.slips)
 
 
 def pinned_pinned_frequency_hz(rail: Any, spacing: float) -> float:
@@ -362,9 +370,13 @@ def run_diagnose(
     speeds: list[float],
     *,
     design: Any = None,
+    roughness: Any = None,
+    roughness_speed: float | None = None,
 ) -> DiagnoseResult:
     """Diagnose each (wavelength [m], speed [m/s]) pair of a config (``design``: its
-    ``DesignResult`` when computed already). Raises ConfigError."""
+    ``DesignResult`` when computed already), then each peak of a measured ``roughness``
+    (a :class:`~dvatool.diagnose.roughness.RoughnessSpectrum`) at ``roughness_speed`` [m/s].
+    Raises ConfigError."""
     from dvatool.corrugation.run import REQUIRED_SECTIONS, build_corrugation
     from dvatool.design.run import run_design
     from dvatool.model.schema import has_bending
@@ -389,6 +401,41 @@ def run_diagnose(
         diagnose_one(config, design, corrugation, found, wl, v, file)
         for wl, v in zip(wavelengths, speeds, strict=True)
     ]
+    if roughness is not None:
+        from dataclasses import replace
+
+        assert roughness_speed is not None
+        for peak in roughness.peaks:
+            d = diagnose_one(
+                config, design, corrugation, found, peak.wavelength_m, roughness_speed, file
+            )
+            remark, said = "", d.verdict
+            if peak.harmonic and roughness.form == "spectrum":
+                remark = (
+                    f"possibly harmonic {peak.harmonic} of the {peak.harmonic_of:.4g} m peak "
+                    "(within the bands' resolution: the record would tell)"
+                )
+            elif peak.harmonic:
+                remark = (
+                    f"harmonic {peak.harmonic} of the {peak.harmonic_of:.4g} m peak: the waveform "
+                    "of that corrugation (a profile that is not a pure sine has one), which it "
+                    "follows"
+                )
+                said = (
+                    f"Harmonic {peak.harmonic} of the {peak.harmonic_of:.4g} m corrugation: it "
+                    "goes with that one's mechanism; on its own: "
+                    + d.verdict[0].lower()
+                    + d.verdict[1:]
+                )
+            diagnoses.append(replace(d, source="roughness", remark=remark, verdict=said))
+        warnings += list(roughness.warnings)
+        if not roughness.peaks:
+            lo, hi = roughness.wavelength_range_m
+            warnings.append(
+                f"--roughness {roughness.file}: no wavelength between {lo:.3g} and {hi:.3g} m "
+                f"stands out of its background by {roughness.threshold_db:.1f} dB or more: no "
+                "corrugation to attribute"
+            )
     return DiagnoseResult(
         name=config.name or "",
         diagnoses=diagnoses,
@@ -396,4 +443,5 @@ def run_diagnose(
         growth_model=growth,
         bending=has_bending(config.wheelset),
         warnings=warnings,
+        roughness=roughness,
     )

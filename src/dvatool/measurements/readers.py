@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import csv
 import io
-import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from dvatool.io.csvtext import delimiter_problem as _delimiter_problem
+from dvatool.io.csvtext import is_float as _is_float
 from dvatool.measurements.quantities import QUANTITIES
 
 MIN_POINTS = 20
@@ -189,25 +190,6 @@ def read_csv(path: str | Path) -> FrequencyResponse:
     return FrequencyResponse(f, values, coherence=coherence)
 
 
-def _delimiter_problem(header: str, first: tuple[int, str] | None) -> str | None:
-    """A header that is not comma-separated: ``;`` (often with decimal commas) or tabs."""
-    if "," in header and ";" not in header and "\t" not in header:
-        return None
-    sep = ";" if ";" in header else "\t" if "\t" in header else None
-    if sep is None:
-        return None
-    what = "';'-delimited" if sep == ";" else "tab-delimited"
-    comma = first is not None and re.search(r"\d,\d", first[1]) is not None
-    return (
-        f"the file is {what}"
-        + (f" with decimal commas (line {first[0]}: {first[1].strip()[:40]!r})" if comma else "")
-        + ": dvatool reads comma-separated values with a decimal point; export it so, or "
-        + "replace "
-        + ("the decimal commas by points, then " if comma else "")
-        + f"the {'semicolons' if sep == ';' else 'tabs'} by commas"
-    )
-
-
 def _radians_problem(phase_deg: np.ndarray, where: list[str]) -> list[str]:
     """A ``phase_deg`` column whose values all lie within +-pi yet vary by more than 1: the
     phase of a resonance swings by ~180 deg, so this is a phase in radians."""
@@ -234,14 +216,6 @@ def _disagreement(cartesian: np.ndarray, polar: np.ndarray, where: list[str]) ->
         f"magnitude, phase ({abs(polar[i]):.6g}, {np.rad2deg(np.angle(polar[i])):.6g} deg) "
         f"disagree ({bad.size} line(s)); give one pair of columns"
     ]
-
-
-def _is_float(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def _more(problems: list[str]) -> list[str]:

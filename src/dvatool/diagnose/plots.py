@@ -1,0 +1,164 @@
+"""The figure of ``dvatool diagnose --roughness``: the measured roughness spectrum, the peaks
+that stand out of it, and the wavelengths V / f_c of the candidate mechanisms."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from dvatool.io.plotting import pyplot_module, wrap_title
+
+if TYPE_CHECKING:
+    from dvatool.diagnose.run import DiagnoseResult
+
+KIND_STYLE = {
+    "torsion": ("tab:red", "torsion"),
+    "bending-symmetric": ("tab:purple", "bending (sym.)"),
+    "bending-antisymmetric": ("tab:purple", "bending (antisym.)"),
+    "p2": ("tab:green", "P2"),
+    "pinned-pinned": ("tab:brown", "pinned-pinned"),
+}
+
+
+def _mechanisms(result: DiagnoseResult) -> list[tuple[str, int | None, float]]:
+    """(kind, mode, frequency [Hz]) of every candidate of the roughness peaks, once each."""
+    seen: dict[tuple[str, int | None], float] = {}
+    for d in result.diagnoses:
+        if d.source != "roughness":
+            continue
+        for c in d.candidates:
+            seen.setdefault((c.kind, c.mode), c.reference_frequency_hz)
+    return [(k, m, f) for (k, m), f in seen.items()]
+
+
+def _mark_mechanisms(ax: Any, result: DiagnoseResult, speed: float, lo: float, hi: float) -> None:
+    for kind, mode, f in _mechanisms(result):
+        lam = speed / f
+        if not lo <= lam <= hi:
+            continue
+        colour, label = KIND_STYLE.get(kind, ("grey", kind))
+        ax.axvline(lam, color=colour, ls="--", lw=0.9, alpha=0.8)
+        ax.annotate(
+            label + ("" if mode is None else f" {mode}"),
+            (lam, 0.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(2, 4),
+            textcoords="offset points",
+            rotation=90,
+            va="bottom",
+            ha="left",
+            fontsize=7,
+            color=colour,
+        )
+
+
+def _over(speed: float) -> Any:
+    """x -> speed / x (wavelength [m] <-> frequency [Hz]), 0 -> inf without a warning."""
+
+    def convert(x: Any) -> Any:
+        x = np.asarray(x, dtype=float)
+        with np.errstate(divide="ignore"):
+            return speed / x
+
+    return convert
+
+
+def plot_roughness(result: DiagnoseResult) -> Any:
+    """One-third-octave levels [dB re 1 um] over wavelength (long wavelengths left, as EN 15610
+    plots them) and, for a record, the narrowband PSD with its background and threshold; the
+    peaks numbered as in the table, the candidate mechanisms' wavelengths V / f dashed, the
+    frequency at the speed on the top axis."""
+    plt = pyplot_module()
+    rough = result.roughness
+    found = [d for d in result.diagnoses if d.source == "roughness"]
+    speed = found[0].speed if found else None
+    record = rough.psd is not None
+    fig, axes = plt.subplots(
+        2 if record else 1, 1, figsize=(7.5, 7.0 if record else 4.2), layout="constrained"
+    )
+    axes = np.atleast_1d(axes)
+    ok = np.isfinite(rough.band_levels_db)
+    lam_b, lev_b = rough.band_wavelengths_m[ok], rough.band_levels_db[ok]
+    ax = axes[0]
+    order = np.argsort(lam_b)
+    lam_s, lev_s = lam_b[order], lev_b[order]
+    mid = np.sqrt(lam_s[1:] * lam_s[:-1]) if lam_s.size > 1 else lam_s
+    half = np.sqrt(lam_s[1] / lam_s[0]) if lam_s.size > 1 else 2.0 ** (1 / 6)
+    edges = np.concatenate([[lam_s[0] / half], mid, [lam_s[-1] * half]])
+    ax.stairs(lev_s, edges, baseline=None, color="k", lw=1.4, label="roughness level per band")
+    ax.plot(lam_s, lev_s, "k.", ms=4)
+    s_lo, s_hi = rough.wavelength_range_m
+    lo, hi = min(float(edges[0]), s_lo) / 1.15, max(float(edges[-1]), s_hi) * 1.15
+    if record:
+        nu, s, b = rough.wavenumber, rough.psd, rough.background
+        keep = nu > 0
+        lam = 1.0 / nu[keep]
+        ax2 = axes[1]
+        ref = 1e-12  # (1 um)^2 per 1/m
+        ax2.plot(lam, 10 * np.log10(s[keep] / ref), color="0.35", lw=0.7, label="PSD (Welch)")
+        good = keep & np.isfinite(b) & (b > 0)
+        ax2.plot(
+            1.0 / nu[good],
+            10 * np.log10(b[good] / ref),
+            color="tab:blue",
+            lw=1.0,
+            label="background (running median)",
+        )
+        ax2.plot(
+            1.0 / nu[good],
+            10 * np.log10(b[good] / ref) + rough.threshold_db,
+            color="tab:blue",
+            lw=0.8,
+            ls=":",
+            label=f"threshold (+{rough.threshold_db:.1f} dB)",
+        )
+        ax2.axvspan(*rough.wavelength_range_m, color="0.9", zorder=-1, label="searched")
+        ax2.set_ylabel("PSD [dB re 1 µm² m]")
+        for k, p in enumerate(rough.peaks):
+            y = float(
+                np.interp(1.0 / p.wavelength_m, nu, 10 * np.log10(np.maximum(s, 1e-300) / ref))
+            )
+            ax2.annotate(
+                str(k + 1),
+                (p.wavelength_m, y),
+                xytext=(0, 4),
+                textcoords="offset points",
+                ha="center",
+                fontsize=9,
+                color="tab:red",
+                weight="bold",
+            )
+    for k, p in enumerate(rough.peaks):
+        y = float(np.interp(np.log(p.wavelength_m), np.log(lam_b[::-1]), lev_b[::-1]))
+        ax.annotate(
+            str(k + 1),
+            (p.wavelength_m, y),
+            xytext=(0, 5),
+            textcoords="offset points",
+            ha="center",
+            fontsize=9,
+            color="tab:red",
+            weight="bold",
+        )
+    for a in axes:
+        a.set_xscale("log")
+        a.set_xlim(hi, lo)
+        a.set_xlabel("wavelength [m]")
+        a.grid(True, which="both", alpha=0.3)
+        if speed is not None:
+            _mark_mechanisms(a, result, speed, lo, hi)
+            top = a.secondary_xaxis("top", functions=(_over(speed), _over(speed)))
+            top.set_xlabel(f"frequency at {speed:g} m/s [Hz]")
+        a.legend(fontsize=7, loc="upper right")
+    ax.set_ylabel("roughness level [dB re 1 µm]")
+    ax.set_title(
+        wrap_title(
+            ax,
+            f"Measured roughness {Path(rough.file).name}: peaks numbered as in the table; "
+            "dashed: the candidate mechanisms' wavelengths V / f",
+        ),
+        fontsize=9,
+    )
+    return fig
