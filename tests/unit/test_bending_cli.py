@@ -89,3 +89,46 @@ def test_rigid_corrugation_needs_the_unsprung_mass():
     del doc["vehicle"]["unsprung_mass"]
     with pytest.raises(ConfigError, match="vehicle.unsprung_mass"):
         build_corrugation(parse_config(doc, METRO), METRO)
+
+
+def test_speed_gives_forward_and_backward_whirl(tmp_path):
+    res = runner.invoke(
+        app,
+        [
+            "modes",
+            METRO,
+            "--bending",
+            "-n",
+            "2",
+            "--speed",
+            "10,30",
+            "-f",
+            "json",
+            "--out",
+            str(tmp_path),
+        ],
+    )
+    assert res.exit_code == 0, res.output
+    whirl = json.loads(res.stdout)["whirl"]
+    assert whirl["speeds"] == [10.0, 30.0]
+    assert whirl["spin_hz"][0] == pytest.approx(10.0 / 0.46 / (2 * 3.141592653589793))
+    mode1 = whirl["modes"][0]
+    assert mode1["symmetry"] == "symmetric"
+    back, fwd, rest = mode1["backward_hz"], mode1["forward_hz"], mode1["rest_hz"]
+    assert back[1] < back[0] < rest < fwd[0] < fwd[1]  # the split grows with speed
+    assert (tmp_path / "campbell.png").stat().st_size > 10_000
+    assert (tmp_path / "whirl.csv").read_text().startswith("V [m/s],V [km/h],spin [Hz],mode")
+
+
+@pytest.mark.parametrize(
+    ("args", "expected"),
+    [
+        (["--speed", "10"], "--speed: needs --bending"),
+        (["--bending", "--speed", "ten"], "--speed: expected positive numbers in m/s"),
+        (["--bending", "--speed", "-5"], "--speed: expected positive numbers in m/s"),
+    ],
+)
+def test_speed_usage_errors(args, expected):
+    res = runner.invoke(app, ["modes", METRO, *args])
+    assert res.exit_code == 2
+    assert expected in res.stderr

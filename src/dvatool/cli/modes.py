@@ -66,6 +66,16 @@ def modes(
             "stations need mass and diametral_inertia, shafts youngs_modulus; docs/bending.md).",
         ),
     ] = False,
+    speed: Annotated[
+        str | None,
+        typer.Option(
+            "--speed",
+            "-v",
+            help="With --bending: the bending modes of the wheelset spinning at these train "
+            "speeds [m/s], V[,V...]: forward and backward whirl (gyroscopic; docs/bending.md).",
+            show_default=False,
+        ),
+    ] = None,
     out: OutOption = None,
     plot_format: PlotFormatOption = PlotFormat.png,
     strict: StrictOption = False,
@@ -75,10 +85,21 @@ def modes(
 
     --out DIR writes modes.json, modes.csv, shapes.csv and mode_shapes.png (amplitude per
     station for each mode, stations in axle order); with --bending also bending_modes.csv,
-    bending_shapes.csv and bending_shapes.png.
+    bending_shapes.csv and bending_shapes.png; with --speed also whirl.csv and campbell.png.
     """
     from dvatool.io.files import OutputOptions
 
+    speeds: list[float] = []
+    if speed is not None:
+        from dvatool.cli.diagnose import parse_list
+
+        problems = [] if bending else ["--speed: needs --bending (the whirl of the bending modes)"]
+        try:
+            speeds = parse_list(speed, "--speed", "m/s")
+        except ValueError as exc:
+            problems.append(str(exc))
+        if problems:
+            fail_input(problems)
     ev = evaluation_or_exit(file, strict=strict)
     model = guarded(lambda: ev.model, str(file))
     if bending:
@@ -86,7 +107,7 @@ def modes(
             fail_input(
                 ["--bending: --format toml writes torsion modes only; use table, json or csv"]
             )
-        _bending(ev, file, format, count, max_frequency, out, plot_format)
+        _bending(ev, file, format, count, max_frequency, out, plot_format, speeds)
         return
     if out is not None:
         options = OutputOptions(plot_format=plot_format.value)
@@ -106,8 +127,10 @@ def modes(
     output(report, OutputFormat(format.value), config=config)
 
 
-def _bending(ev, file, format, count, max_frequency, out, plot_format) -> None:
+def _bending(ev, file, format, count, max_frequency, out, plot_format, speeds=()) -> None:
     """``--bending``: torsion and bending modes in one report (table, JSON, CSV, --out)."""
+    import numpy as np
+
     from dvatool.io.files import OutputOptions, figure_bytes
     from dvatool.io.render import report_files
     from dvatool.model.bending import bending_modes, checked_shaft_line_of
@@ -123,7 +146,25 @@ def _bending(ev, file, format, count, max_frequency, out, plot_format) -> None:
         lambda: bending_modes(stations, shafts, count=n or None, max_frequency_hz=max_frequency),
         str(file),
     )
-    report = BendingModesReport(ModesReport(model, count=n, max_frequency_hz=max_frequency), modes)
+    whirl = None
+    if speeds:
+        from dvatool.model.gyroscopic import polar_inertias, whirl_modes
+
+        bent = int(np.count_nonzero(np.asarray(modes.planes) == "vertical"))
+        whirl = guarded(
+            lambda: whirl_modes(
+                stations,
+                shafts,
+                polar=polar_inertias(config.wheelset),
+                speeds=speeds,
+                rolling_radius=config.wheelset.rolling_radius,
+                count=max(bent, 1),
+            ),
+            str(file),
+        )
+    report = BendingModesReport(
+        ModesReport(model, count=n, max_frequency_hz=max_frequency), modes, whirl
+    )
     if out is not None:
         from dvatool.model.bending_plots import plot_bending_shapes
 
@@ -133,6 +174,7 @@ def _bending(ev, file, format, count, max_frequency, out, plot_format) -> None:
         full = BendingModesReport(
             ModesReport(model, count=max(count or 0, 0), max_frequency_hz=max_frequency),
             all_modes,
+            whirl,
         )
         files = report_files(full, "modes")
         options = OutputOptions(plot_format=plot_format.value)
@@ -141,5 +183,19 @@ def _bending(ev, file, format, count, max_frequency, out, plot_format) -> None:
             files[f"bending_shapes.{options.plot_format}"] = figure_bytes(
                 figure, options.plot_format
             )
+            if whirl is not None:
+                from dvatool.model.bending_plots import plot_campbell
+                from dvatool.model.gyroscopic import polar_inertias, whirl_modes
+
+                grid = whirl_modes(
+                    stations,
+                    shafts,
+                    polar=polar_inertias(config.wheelset),
+                    speeds=np.linspace(0.0, 1.25 * max(speeds), 61),
+                    rolling_radius=config.wheelset.rolling_radius,
+                    count=whirl.n_modes,
+                )
+                figure = plot_campbell(grid, marked=speeds, title=config.name or "")
+                files[f"campbell.{options.plot_format}"] = figure_bytes(figure, options.plot_format)
         write_files(out, files)
     output(report, OutputFormat(format.value), config=config)

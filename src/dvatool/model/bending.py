@@ -125,11 +125,20 @@ def timoshenko_element_matrices(
             [-m4, -m6, -m2, m5],
         ]
     )
+    return stiffness, translation + rotary_matrix(L, phi, density * inertia)
+
+
+def rotary_matrix(length: float, phi: float, rho_i: float) -> np.ndarray:
+    """The rotary-inertia part of the consistent Timoshenko mass matrix (Przemieniecki 1968
+    §11.6), DOFs ``(w_1, theta_1, w_2, theta_2)``, for the section's mass moment of inertia per
+    length ``rho_i`` [kg m] (rho I for the diametral one, rho I_p = 2 rho I for the polar one:
+    the element's gyroscopic matrix, Nelson, J. Mech. Des. 102 (1980) 793-803). [kg m^2 ...]"""
+    L, p2 = float(length), phi**2
     r1 = 6.0 / 5.0
     r2 = (1.0 / 10.0 - phi / 2.0) * L
     r3 = (2.0 / 15.0 + phi / 6.0 + p2 / 3.0) * L**2
     r4 = (-1.0 / 30.0 - phi / 6.0 + p2 / 6.0) * L**2
-    rotary = (density * inertia / (L * (1.0 + phi) ** 2)) * np.array(
+    return (rho_i / (L * (1.0 + phi) ** 2)) * np.array(
         [
             [r1, r2, -r1, r2],
             [r2, r3, -r2, r4],
@@ -137,7 +146,15 @@ def timoshenko_element_matrices(
             [r2, r4, -r2, r3],
         ]
     )
-    return stiffness, translation + rotary
+
+
+def shear_parameter(length: float, shaft: BendingShaft) -> float:
+    """Phi = 12 E I / (kappa G A L^2) of an element of ``shaft`` of ``length`` [m]. [-]"""
+    area = np.pi * (shaft.diameter**2 - shaft.bore**2) / 4.0
+    inertia = np.pi * (shaft.diameter**4 - shaft.bore**4) / 64.0
+    nu = shaft.youngs_modulus / (2.0 * shaft.shear_modulus) - 1.0
+    kappa = shear_coefficient(nu, shaft.bore / shaft.diameter)
+    return 12.0 * shaft.youngs_modulus * inertia / (kappa * shaft.shear_modulus * area * length**2)
 
 
 def station_positions(
@@ -182,6 +199,7 @@ class BendingLine:
     station_nodes: np.ndarray  # node of each station, in ``stations`` order
     stiffness: np.ndarray  # [N/m, N, N m]
     mass: np.ndarray  # [kg, kg m, kg m^2]
+    polar: np.ndarray | None = None  # gyroscopic (polar inertia) matrix G [kg m^2 ...], or None
 
     @property
     def station_dofs(self) -> np.ndarray:
@@ -202,6 +220,7 @@ def assemble_bending_line(
     shafts: Sequence[BendingShaft],
     *,
     added: dict[str, tuple[float, float]] | None = None,
+    polar: dict[str, float] | None = None,
 ) -> BendingLine:
     """Assemble K and M of one bending plane (every shaft split into ``elements`` elements).
 
@@ -210,6 +229,9 @@ def assemble_bending_line(
     stations, shafts : the shaft line.
     added : extra rigid bodies per station, ``{name: (mass [kg], diametral inertia [kg m^2])}``
         (absorber rings, which move with the axle).
+    polar : the stations' polar inertias [kg m^2]: also assemble the gyroscopic matrix G (the
+        shafts' ``rho I_p`` rotary matrices and the stations' J_p on theta; Nelson 1980), for
+        :mod:`dvatool.model.gyroscopic`. None: no G.
     """
     names = [s.name for s in stations]
     pos = station_positions(names, shafts)
@@ -230,6 +252,7 @@ def assemble_bending_line(
     n_dof = 2 * x.size
     stiffness = np.zeros((n_dof, n_dof))
     mass = np.zeros((n_dof, n_dof))
+    gyro = None if polar is None else np.zeros((n_dof, n_dof))
     for s, chain in zip(shafts, shaft_nodes, strict=True):
         ke, me = timoshenko_element_matrices(
             s.length / s.elements,
@@ -245,18 +268,25 @@ def assemble_bending_line(
             ix = np.ix_(dofs, dofs)
             stiffness[ix] += ke
             mass[ix] += me
+            if gyro is not None:
+                length = s.length / s.elements
+                polar_per_length = s.density * np.pi * (s.diameter**4 - s.bore**4) / 32.0
+                gyro[ix] += rotary_matrix(length, shear_parameter(length, s), polar_per_length)
     extra = added or {}
     for i, st in enumerate(stations):
         node = int(rank[i])
         m_add, j_add = extra.get(st.name, (0.0, 0.0))
         mass[2 * node, 2 * node] += st.mass + m_add
         mass[2 * node + 1, 2 * node + 1] += st.diametral_inertia + j_add
+        if gyro is not None:
+            gyro[2 * node + 1, 2 * node + 1] += float(polar.get(st.name, 0.0))
     return BendingLine(
         stations=tuple(names),
         x=x[order],
         station_nodes=rank[: len(names)].astype(int),
         stiffness=stiffness,
         mass=mass,
+        polar=gyro,
     )
 
 

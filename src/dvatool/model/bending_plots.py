@@ -60,3 +60,49 @@ def plot_bending_shapes(modes: BendingModes, *, max_modes: int = 4, title: str =
         loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize="small", frameon=False
     )
     return fig
+
+
+def plot_campbell(whirl: Any, *, marked: Any = (), title: str = "") -> Any:
+    """Campbell diagram: backward (dashed) and forward (solid) whirl of each bending mode
+    [Hz] against train speed [m/s] (km/h on the top axis), the spin frequency V / (2 pi r) and
+    the speeds asked for (``marked`` [m/s]) dotted.
+
+    Parameters
+    ----------
+    whirl : a :class:`dvatool.model.gyroscopic.WhirlModes` over a speed grid.
+    marked : speeds to mark. [m/s]
+    title : figure title (the config's name), optional.
+    """
+    plt = pyplot_module()
+    fig, ax = plt.subplots(figsize=(7.5, 5.6), layout="constrained")
+    v = whirl.speeds
+    for k in range(whirl.n_modes):
+        line = ax.plot(
+            v,
+            whirl.forward_hz[:, k],
+            "-",
+            label=f"mode {k + 1} ({whirl.symmetry[k]}), forward",
+        )[0]
+        ax.plot(
+            v,
+            whirl.backward_hz[:, k],
+            "--",
+            color=line.get_color(),
+            label=f"mode {k + 1}, backward",
+        )
+    ax.plot(v, whirl.spin_hz, ":", color="0.3", label="spin V / (2π r)")
+    for s in marked:
+        ax.axvline(float(s), color="0.6", lw=0.8, ls=":")
+    ax.set_xlabel("train speed V [m/s]")
+    ax.set_ylabel("whirl frequency [Hz]")
+    top = ax.secondary_xaxis("top", functions=(lambda x: 3.6 * x, lambda x: x / 3.6))
+    top.set_xlabel("train speed [km/h]")
+    ax.set_xlim(0.0, float(v.max()))
+    ax.set_ylim(0.0, None)
+    heading = "Bending modes at speed: forward (solid) and backward (dashed) whirl"
+    ax.set_title(heading + (f"\n{title}" if title else ""), fontsize="medium")
+    ax.grid(True, alpha=0.3)
+    ax.legend(
+        loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize="small", frameon=False
+    )
+    return fig

@@ -39,6 +39,7 @@ class BendingModesReport:
 
     torsion: Any
     bending: BendingModes
+    whirl: Any = None  # a gyroscopic.WhirlModes (--speed), or None
 
     def payload(self) -> dict[str, Any]:
         out = {} if self.torsion is None else dict(self.torsion.payload())
@@ -48,6 +49,8 @@ class BendingModesReport:
         }
         out["wheelset_mass"] = self.bending.total_mass
         out["bending_modes"] = bending_records(self.bending)
+        if self.whirl is not None:
+            out["whirl"] = whirl_payload(self.whirl)
         return out
 
     def tables(self) -> list[Table]:
@@ -87,9 +90,11 @@ class BendingModesReport:
             "of the line (mirror corr. +1 symmetric, -1 antisymmetric).",
             f"wheelset mass (stations and shafts) {self.bending.total_mass:.5g} kg",
         ]
+        whirl = [] if self.whirl is None else [whirl_table(self.whirl)]
         return [
             *([] if self.torsion is None else self.torsion.tables()),
             Table("Bending modes (free-free)", summary, records, name="bending_modes"),
+            *whirl,
             Table(
                 "Bending mode shapes (vertical plane; deflection w, rotation θ)",
                 shape_cols,
@@ -98,3 +103,64 @@ class BendingModesReport:
                 notes=notes,
             ),
         ]
+
+
+def whirl_payload(w: Any) -> dict[str, Any]:
+    """JSON ``whirl``: ``rolling_radius`` [m], ``speeds`` [m/s], ``spin_hz`` [Hz] and per mode
+    ``index``, ``symmetry``, ``rest_hz``, ``backward_hz[]``, ``forward_hz[]`` (one per speed)."""
+    return {
+        "rolling_radius": w.rolling_radius,
+        "speeds": [float(v) for v in w.speeds],
+        "spin_hz": [float(f) for f in w.spin_hz],
+        "modes": [
+            {
+                "index": k + 1,
+                "symmetry": w.symmetry[k],
+                "rest_hz": float(w.rest_hz[k]),
+                "backward_hz": [float(f) for f in w.backward_hz[:, k]],
+                "forward_hz": [float(f) for f in w.forward_hz[:, k]],
+            }
+            for k in range(w.n_modes)
+        ],
+    }
+
+
+def whirl_table(w: Any) -> Table:
+    """Per speed and mode: the spin, the rest frequency, backward and forward whirl, split."""
+    rows = [
+        {
+            "speed": float(v),
+            "kmh": 3.6 * float(v),
+            "spin_hz": float(w.spin_hz[i]),
+            "index": k + 1,
+            "symmetry": w.symmetry[k],
+            "rest_hz": float(w.rest_hz[k]),
+            "backward_hz": float(w.backward_hz[i, k]),
+            "forward_hz": float(w.forward_hz[i, k]),
+            "split_percent": 100.0 * float(w.split[i, k]),
+        }
+        for i, v in enumerate(w.speeds)
+        for k in range(w.n_modes)
+    ]
+    columns = [
+        Column("speed", "V [m/s]", ".4g"),
+        Column("kmh", "V [km/h]", ".4g"),
+        Column("spin_hz", "spin [Hz]", ".4g"),
+        Column("index", "mode", "d"),
+        Column("symmetry", "symmetry", "s"),
+        Column("rest_hz", "at rest [Hz]", ".5g"),
+        Column("backward_hz", "backward [Hz]", ".5g"),
+        Column("forward_hz", "forward [Hz]", ".5g"),
+        Column("split_percent", "split [%]", ".2f"),
+    ]
+    return Table(
+        "Bending modes of the spinning wheelset: backward and forward whirl (gyroscopic)",
+        columns,
+        rows,
+        name="whirl",
+        notes=[
+            f"spin = V / (2 pi r), r = {w.rolling_radius:g} m; split = (forward - backward) / "
+            "at rest; free-free line, gyroscopic coupling of the shafts' and stations' polar "
+            "inertia (docs/bending.md, At speed)"
+        ],
+    )
