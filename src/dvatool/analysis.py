@@ -69,6 +69,9 @@ class Analysis:
     criteria : the ``[criteria]`` keys this analysis brings (added to
         :data:`dvatool.criteria.CRITERIA` when the analysis is registered).
     batch : ``dvatool batch`` runs it on every config it applies to.
+    needs_model : it needs the wheelset's torsion model (``[[wheelset.modes]]`` or a shaft
+        line); False for the analyses of an identify-only config (measurements and
+        identification), which has none.
     """
 
     name: str
@@ -84,6 +87,7 @@ class Analysis:
     in_report: Callable[[Config], bool] | None = None
     criteria: tuple[Criterion, ...] = ()
     batch: bool = False
+    needs_model: bool = True
 
     def reported(self, config: Config) -> bool:
         """Whether ``dvatool report`` shows this analysis' section for ``config``."""

@@ -48,6 +48,7 @@ __all__ = [
     "Config",
     "has_rings",
     "has_scatter",
+    "identify_only",
     "load_config",
     "parse_config",
     "semantic_problems",
@@ -133,6 +134,15 @@ def parse_config(
     if problems:
         raise ConfigError(file, problems)
     return config
+
+
+def identify_only(data: dict[str, Any]) -> bool:
+    """Whether a TOML document is an identify-only config: ``[[measurements]]`` and a
+    ``[wheelset]`` that describes no model (neither modes nor stations), which ``dvatool
+    identify`` and ``dvatool batch`` read with ``need_model=False``."""
+    ws = data.get("wheelset")
+    described = isinstance(ws, dict) and ("modes" in ws or "stations" in ws)
+    return bool(data.get("measurements")) and not described
 
 
 def load_config(path: str | Path, *, need_model: bool = True, warn: bool = True) -> Config:

@@ -42,6 +42,12 @@ def _key(name: str, options: Mapping[str, Any]) -> tuple:
     return (name, tuple(sorted((k, repr(v)) for k, v in given.items())))
 
 
+NO_MODEL = (
+    "no wheelset description ([[wheelset.modes]] or a shaft line): an identify-only config "
+    "(dvatool identify --write-config gives the modes)"
+)
+
+
 class Evaluation:
     """The evaluation of one config.
 
@@ -134,7 +140,18 @@ class Evaluation:
     def applicable(self, *, batch: bool = False) -> list[Analysis]:
         """The analyses that apply to the config, in registry order (``batch``: those
         ``dvatool batch`` runs)."""
-        return [a for a in ANALYSES.values() if (a.batch or not batch) and a.applies(self.config)]
+        return [a for a in ANALYSES.values() if (a.batch or not batch) and self._applies(a)]
+
+    def _applies(self, a: Analysis) -> bool:
+        """``a`` applies to the config and, if it needs one, the config has a torsion model."""
+        return a.applies(self.config) and (self.described or not a.needs_model)
+
+    @property
+    def described(self) -> bool:
+        """Whether the config describes the wheelset (modes or a shaft line); an
+        identify-only config (``[[measurements]]``, no description) does not."""
+        ws = self.config.wheelset
+        return ws.modes is not None or ws.stations is not None
 
     def report(self, name: str, **options: Any) -> Any:
         """The object ``dvatool <name>`` prints (table, JSON or CSV) for its result."""
@@ -179,11 +196,13 @@ class Evaluation:
 
     def absent(self) -> dict[str, str]:
         """Why each analysis that does not apply to the config has no result, by name."""
-        return {
-            a.name: a.why_absent(self.config)
-            for a in ANALYSES.values()
-            if not a.applies(self.config) and a.why_absent(self.config)
-        }
+        out = {}
+        for a in ANALYSES.values():
+            if not self._applies(a):
+                why = a.why_absent(self.config) if not a.applies(self.config) else NO_MODEL
+                if why:
+                    out[a.name] = why
+        return out
 
     def _names(self, names: Iterable[str] | None) -> list[str]:
         if names is not None:

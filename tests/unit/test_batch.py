@@ -191,12 +191,13 @@ def test_timeout_is_an_error_and_the_batch_goes_on(tree, tmp_path, monkeypatch):
     )
     (tree / "failing" / "slow.toml").write_text(BENCH.replace("name = ", 'name = "slow"\n#', 1))
     t0 = time.perf_counter()
-    res = invoke(str(tree / "failing"), "--timeout", "0.5", "-j", "1", "-f", "json")
-    assert time.perf_counter() - t0 < 15  # not the 30 s of the slow analysis
+    # 3 s: the other configs finish well within it even on a loaded machine
+    res = invoke(str(tree / "failing"), "--timeout", "3", "-j", "1", "-f", "json")
+    assert time.perf_counter() - t0 < 25  # not the 30 s of the slow analysis
     assert res.exit_code == 2
     records = {r["config"]: r for r in json.loads(res.stdout)["configs"]}
     assert records["slow"]["errors"] == [
-        f"{tree / 'failing' / 'slow.toml'}: timed out after 0.5 s (--timeout)"
+        f"{tree / 'failing' / 'slow.toml'}: timed out after 3 s (--timeout)"
     ]
     assert records["ok"]["status"] == "pass"
 

@@ -163,11 +163,12 @@ def read_measurements(document: dict[str, Any], path: str) -> tuple[Any, ...] | 
     will report on (it reads them again, and fails with the same lines as ``dvatool design``)."""
     if not document.get("measurements"):
         return None
-    from dvatool.config import parse_config
+    from dvatool.config import identify_only, parse_config
     from dvatool.io.problems import ConfigError
     from dvatool.measurements.data import load_measurements
 
     try:
-        return tuple(load_measurements(parse_config(document, path), path))
+        config = parse_config(document, path, need_model=not identify_only(document))
+        return tuple(load_measurements(config, path))
     except (ConfigError, ArithmeticError, ValueError):
         return None

@@ -79,7 +79,7 @@ def _record(job: Job, status: Status, **extra: Any) -> dict[str, Any]:
 def _evaluate(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
     import numpy as np
 
-    from dvatool.config import parse_config
+    from dvatool.config import identify_only, parse_config
     from dvatool.criteria import evaluate_criteria, overall
     from dvatool.design.run import numerical_problem
     from dvatool.evaluation import Evaluation
@@ -88,7 +88,8 @@ def _evaluate(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
     from dvatool.registry import ANALYSES
 
     try:
-        config = parse_config(job.document or {}, job.file)
+        document = job.document or {}
+        config = parse_config(document, job.file, need_model=not identify_only(document))
     except ConfigError as exc:
         return _error(job, exc.lines())
     name = config.name or ""
@@ -121,7 +122,12 @@ def _evaluate(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
         for rel, data in made.items():  # one folder; a clash goes to a subfolder
             files[f"{analysis_name}/{rel}" if rel in files else rel] = data
     figures = ev.figures(names)
-    if job.options.report and job.options.write_files:
+    if job.options.report and job.options.write_files and not ev.described:
+        warnings.append(
+            f"{job.file}: no report.html: the design report needs a wheelset description "
+            "(an identify-only config; its identification files are written)"
+        )
+    elif job.options.report and job.options.write_files:
         try:
             with np.errstate(over="raise", divide="raise", invalid="raise"):
                 files.update(_report_files(job, ev))

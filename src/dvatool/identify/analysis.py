@@ -86,5 +86,6 @@ ANALYSES = (
         outputs=_outputs,
         section=_section,
         batch=True,
+        needs_model=False,
     ),
 )

@@ -23,4 +23,4 @@ def _measured(config: Config) -> bool:
     return bool(config.measurements)
 
 
-ANALYSES = (Analysis("measurements", "", _read, applies=_measured),)
+ANALYSES = (Analysis("measurements", "", _read, applies=_measured, needs_model=False),)
