@@ -104,7 +104,7 @@ def _torsion_only(path: str) -> str:
     from dvatool.config import load_config
 
     raw = load_config(path).model_dump(exclude_none=True)
-    for key in ("suspension", "roller", "spin"):
+    for key in ("suspension", "roller", "spin", "bending"):
         raw["rig"].pop(key, None)
     fd, name = tempfile.mkstemp(suffix=".toml")
     with os.fdopen(fd, "wb") as f:

@@ -9,6 +9,7 @@ over the sweep band. Prints a Markdown table.
 
     python docs/scripts/simulate_ratio_table.py              # torsion-only variants
     python docs/scripts/simulate_ratio_table.py --multibody  # lateral, yaw, roller, spin
+    python docs/scripts/simulate_ratio_table.py --bending    # the wheelset's bending modes
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from dvatool.simulate.run import first_torsion_frequency, peak_band, rig_setup, 
 RIG = Path(__file__).resolve().parents[2] / "configs" / "ltn_inrets_rig.toml"
 
 
-MULTIBODY = ("suspension", "roller", "spin")
+MULTIBODY = ("suspension", "roller", "spin", "bending")
 ROLLER = {"inertia": 10.0, "radius": 0.3, "drive_stiffness": 1.0e5}  # assumption (docs)
 
 
@@ -144,6 +145,63 @@ def multibody_variants() -> list[tuple[str, dict]]:
     return out
 
 
+def bending_variants() -> list[tuple[str, dict]]:
+    """[rig.bending]: each plane alone on the torsion-only rig and on the multibody rig, all
+    together, and the assumptions' ranges (frequency, damping, the shaker's point)."""
+    shipped = load_config(RIG).model_dump(exclude_none=True)
+    torsion = copy.deepcopy(shipped)
+    for key in MULTIBODY:
+        torsion["rig"].pop(key, None)
+    sus, spin, bend = (shipped["rig"][k] for k in ("suspension", "spin", "bending"))
+
+    def plane(name: str) -> dict:
+        return {**bend, "modes": [m for m in bend["modes"] if m["plane"] == name]}
+
+    def scaled(factor: float = 1.0, zeta: float | None = None) -> dict:
+        modes = [
+            {**m, "frequency": m["frequency"] * factor,
+             "damping_ratio": m["damping_ratio"] if zeta is None else zeta}
+            for m in bend["modes"]
+        ]  # fmt: skip
+        return {**bend, "modes": modes}
+
+    out = [("torsion only (no suspension, roller, spin, bending)", torsion)]
+
+    def variant(label: str, **sections) -> dict:
+        raw = copy.deepcopy(torsion)
+        raw["rig"].update(copy.deepcopy(sections))
+        out.append((label, raw))
+        return raw
+
+    variant("vertical bending alone", bending=plane("vertical"))
+    variant("lateral bending alone", bending=plane("lateral"))
+    variant("bending alone (both planes)", bending=bend)
+    variant("lateral + yaw + spin (shipped before bending)", suspension=sus, spin=spin)
+    variant("lateral + yaw + spin + vertical bending", suspension=sus, spin=spin,
+            bending=plane("vertical"))  # fmt: skip
+    variant("lateral + yaw + spin + lateral bending", suspension=sus, spin=spin,
+            bending=plane("lateral"))  # fmt: skip
+    variant("shipped: lateral + yaw + spin + bending", suspension=sus, spin=spin, bending=bend)
+    variant("all together (+ roller)", suspension=sus, spin=spin, bending=bend, roller=ROLLER)
+    for factor in (200.0 / 233.577, 260.0 / 233.577, 330.0 / 233.577):
+        variant(
+            f"shipped, bending frequencies x{factor:.3f} (first {233.577 * factor:.0f} Hz)",
+            suspension=sus,
+            spin=spin,
+            bending=scaled(factor),
+        )
+    for zeta in (0.005, 0.03):
+        variant(f"shipped, bending damping ratio {zeta}", suspension=sus, spin=spin,
+                bending=scaled(zeta=zeta))  # fmt: skip
+    above = {**bend}
+    above.pop("shaker_arm")
+    variant("shipped, the shaker above its contact (arm = b0)", suspension=sus, spin=spin,
+            bending={**above, "modes": [
+                {**m, "axle_box_shape": m["shape"]} if m["plane"] == "vertical" else m
+                for m in bend["modes"]]})  # fmt: skip
+    return out
+
+
 def variants() -> list[tuple[str, dict]]:
     base = load_config(RIG).model_dump(exclude_none=True)
     for key in MULTIBODY:
@@ -200,6 +258,8 @@ def main() -> None:
     import sys
 
     which = multibody_variants if "--multibody" in sys.argv else variants
+    if "--bending" in sys.argv:
+        which = bending_variants
     print(
         "| variant | Δ [-] | β/\\|F_x\\| [-] | ζ_c [-] | ζ₁ [-] | f₁ [Hz] | linear peak at [Hz] "
         "| linear ratio | cap |"

@@ -81,7 +81,7 @@ def test_bound_contact_damping_holds_over_loads_friction_and_creepage(model, nam
 
 def test_combined_without_lateral_force_or_transfer_is_the_longitudinal_model():
     raw = load_config(RIG).model_dump(exclude_none=True)
-    for key in ("suspension", "roller", "spin"):  # the torsion-only rig
+    for key in ("suspension", "roller", "spin", "bending"):  # the torsion-only rig
         raw["rig"].pop(key) if key in raw["rig"] else None
     setup = rig_setup(parse_config(raw), str(RIG))
     radii = [c.rolling_radius for c in setup.contacts]

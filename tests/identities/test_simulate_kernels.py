@@ -77,7 +77,7 @@ def test_c_kernel_refuses_bad_arrays_without_crashing():
 
     p = KernelParams(
         np.zeros((nc, nz)), v, v + 1, 5.0, v + 1, v, 0.0, 0.01, v, v + 1,
-        np.zeros((nc, 3, 5)), np.zeros((nc, 3, 5)), v, v, v + 1,
+        np.zeros((nc, 3, 5)), np.zeros((nc, 3, 5)), v, v, v + 1, np.zeros((nc, nz)), v, False,
     )  # fmt: skip
     good = dict(z=np.zeros(nz), shaker=np.zeros(11), stride=1, out=np.zeros((11, nz)))
     mats = (np.eye(nz), np.zeros((nz, nc)), np.zeros((nz, nc)))

@@ -35,7 +35,7 @@ from dvatool.wheelrail.creep import SpinCoupling
 RIG = Path(__file__).parents[2] / "configs" / "ltn_inrets_rig.toml"
 
 
-def _raw(drop=("suspension", "roller", "spin")) -> dict:
+def _raw(drop=("suspension", "roller", "spin", "bending")) -> dict:
     raw = load_config(RIG).model_dump(exclude_none=True)
     for key in drop:
         raw["rig"].pop(key, None)
@@ -90,7 +90,7 @@ def test_general_linearisation_without_new_dofs_is_the_torsion_rig(base, with_ab
 @pytest.mark.parametrize("keep", ["spin", "roller", "spin and roller"])
 def test_suspension_switched_off_gives_the_results_without_it(keep):
     """``lateral = false, yaw = false`` vs no [rig.suspension], with the other effects on."""
-    full = _raw(drop=())
+    full = _raw(drop=("bending",))
     if "roller" in keep:
         full["rig"]["roller"] = {"inertia": 10.0, "radius": 0.3, "drive_stiffness": 1e5}
     if "spin" not in keep:
@@ -116,7 +116,7 @@ def test_switching_every_new_section_off_gives_the_torsion_rig(base):
 
 
 def test_stiff_suspension_freezes_lateral_and_yaw(base):
-    raw = _raw(drop=("spin",))
+    raw = _raw(drop=("spin", "bending"))
     sus = raw["rig"]["suspension"]
     sus.update(longitudinal_stiffness=1e13, lateral_stiffness=1e13)
     stiff = _setup(raw)
@@ -139,7 +139,7 @@ def test_stiff_suspension_freezes_lateral_and_yaw(base):
 
 @pytest.mark.skipif(K._ckernel is None, reason="the C kernel is not built here")
 def test_kernels_agree_on_the_extended_rig():
-    setup = _setup(_raw(drop=()))
+    setup = _setup(_raw(drop=("bending",)))
     sim = simulation(setup, with_absorbers=True)
     assert "lateral" in sim.rig.dof_names and len(sim.space.channels) == 4
     ex = Dwell(40.0, 190.0, 0.03)
@@ -160,7 +160,7 @@ def test_zero_spin_coupling_has_no_lateral_offset(base):
 def test_extended_rigs_tables_reproduce_the_combined_law():
     """The F_x and F_y channel tables of the shipped (extended) rig, 10 001 creepage points:
     within 1e-5 of mu N of the combined law with spin (as the torsion rig's 40 001)."""
-    setup = _setup(_raw(drop=()))
+    setup = _setup(_raw(drop=("bending",)))
     sim = simulation(setup, with_absorbers=False)
     loads = sim.rig.loads[None, :] + sim.rig.shaker_gain[None, :] * np.array([[-40.0], [40.0]])
     tables, _, _ = sim._table(sim.point, loads, nu_points=sim.table_points)

@@ -31,11 +31,12 @@ PINNED = {
 def longitudinal_only(raw: dict) -> dict:
     """The rig config as before combined creep and load transfer: ``[creep] combined = false``,
     no ``lateral_force_height``, ``half_gauge``, ``lateral_creep_coefficient`` and none of the
-    multibody extension (``[rig.suspension]``, ``[rig.roller]``, ``[rig.spin]``)."""
+    multibody extension (``[rig.suspension]``, ``[rig.roller]``, ``[rig.spin]``,
+    ``[rig.bending]``)."""
     raw["creep"]["combined"] = False
     for key in ("lateral_force_height", "half_gauge", "lateral_creep_coefficient"):
         raw["rig"].pop(key, None)
-    for key in ("suspension", "roller", "spin"):
+    for key in ("suspension", "roller", "spin", "bending"):
         raw["rig"].pop(key, None)
     return raw
 

@@ -61,7 +61,7 @@ PINNED = {
 @pytest.mark.parametrize("with_absorbers", [False, True])
 def test_torsion_only_rig_is_unchanged(with_absorbers):
     raw = load_config(RIG).model_dump(exclude_none=True)
-    for key in ("suspension", "roller", "spin"):
+    for key in ("suspension", "roller", "spin", "bending"):
         raw["rig"].pop(key, None)
     setup = rig_setup(parse_config(raw), str(RIG))
     sim = simulation(setup, with_absorbers=with_absorbers)

@@ -64,8 +64,10 @@ static double *data(Arr *a) { return (double *)a->view.buf; }
 typedef struct {
     Py_ssize_t n_z, n_c, n_load, n_nu;
     const double *velocity_map, *creepage, *radius, *load, *shaker_gain, *load0, *dload;
-    const double *force, *slope, *force_ss, *beta, *input_scale;
+    const double *force, *slope, *force_ss, *beta, *input_scale, *load_map, *load_slope;
     double speed, nu0, dnu;
+    int has_load_map;
+    Py_ssize_t n_u;
 } Params;
 
 /* The table cell of grid coordinate s on n points, clamped to the table's ends as kernel.py
@@ -110,7 +112,9 @@ static double table_force(double nu, double load, double nu0, double dnu, double
     return (1.0 - w) * f_lo + w * f_hi;
 }
 
-/* Creep law minus its linearisation at each contact (the nonlinear input u). */
+/* Creep law minus its linearisation at each contact (the nonlinear input u). With vertical
+ * bending the load also follows the state (load_map; its force's slope load_slope is in the
+ * linear part) and the last input (n_u = n_c + 1) is the shaker force itself. */
 static void residual(const double *z, Py_ssize_t k, const double *shaker, double *u,
                      const Params *p)
 {
@@ -120,12 +124,20 @@ static void residual(const double *z, Py_ssize_t k, const double *shaker, double
         for (Py_ssize_t i = 0; i < p->n_z; i++) vel += row[i] * z[i];
         double nu = p->creepage[c] + p->radius[c] * vel / p->speed;
         double load = p->load[c] + p->shaker_gain[c] * shaker[k];
+        double lin = p->force_ss[c] + p->beta[c] * p->radius[c] * vel / p->speed;
+        if (p->has_load_map) {
+            const double *lrow = p->load_map + c * p->n_z;
+            double d_load = 0.0;
+            for (Py_ssize_t i = 0; i < p->n_z; i++) d_load += lrow[i] * z[i];
+            load = load + d_load;
+            lin = lin + p->load_slope[c] * d_load;
+        }
         double f = table_force(nu, load, p->nu0, p->dnu, p->load0[c], p->dload[c],
                                p->force + c * p->n_load * p->n_nu,
                                p->slope + c * p->n_load * p->n_nu, p->n_load, p->n_nu);
-        double lin = p->force_ss[c] + p->beta[c] * p->radius[c] * vel / p->speed;
         u[c] = p->input_scale[c] * (f - lin);
     }
+    if (p->n_u > p->n_c) u[p->n_c] = shaker[k];
 }
 
 /* y = m x + b u  (m: n x n, b: n x n_c, row-major) */
@@ -144,14 +156,14 @@ static void affine(const double *m, const double *x, const double *b, const doub
 
 enum {
     Z_IN, SHAKER, OUT, PHI, P1, P2, Z_OUT, VELOCITY_MAP, CREEPAGE, RADIUS, LOAD, SHAKER_GAIN,
-    LOAD0, DLOAD, FORCE, SLOPE, FORCE_SS, BETA, INPUT_SCALE, N_ARRAYS
+    LOAD0, DLOAD, FORCE, SLOPE, FORCE_SS, BETA, INPUT_SCALE, LOAD_MAP, LOAD_SLOPE, N_ARRAYS
 };
 
 static const char *NAMES[N_ARRAYS] = {
     "z", "shaker", "out", "phi", "p1", "p2", "z_out", "velocity_map", "creepage", "radius",
     "load", "shaker_gain", "load0", "dload", "force", "slope", "force_ss", "beta",
-    "input_scale"};
-static const int NDIM[N_ARRAYS] = {1, 1, 2, 2, 2, 2, 1, 2, 1, 1, 1, 1, 1, 1, 3, 3, 1, 1, 1};
+    "input_scale", "load_map", "load_slope"};
+static const int NDIM[N_ARRAYS] = {1, 1, 2, 2, 2, 2, 1, 2, 1, 1, 1, 1, 1, 1, 3, 3, 1, 1, 1, 2, 1};
 
 static PyObject *run(PyObject *self, PyObject *args)
 {
@@ -159,11 +171,13 @@ static PyObject *run(PyObject *self, PyObject *args)
     PyObject *obj[N_ARRAYS];
     Py_ssize_t stride;
     double speed, nu0, dnu;
-    if (!PyArg_ParseTuple(args, "OOnOOOOOOOOdOOOdOdOOOOO:run", &obj[Z_IN], &obj[SHAKER], &stride,
-                          &obj[OUT], &obj[PHI], &obj[P1], &obj[P2], &obj[Z_OUT],
+    int has_load_map;
+    if (!PyArg_ParseTuple(args, "OOnOOOOOOOOdOOOdOdOOOOOOOi:run", &obj[Z_IN], &obj[SHAKER],
+                          &stride, &obj[OUT], &obj[PHI], &obj[P1], &obj[P2], &obj[Z_OUT],
                           &obj[VELOCITY_MAP], &obj[CREEPAGE], &obj[RADIUS], &speed, &obj[LOAD],
                           &obj[SHAKER_GAIN], &obj[LOAD0], &nu0, &obj[DLOAD], &dnu, &obj[FORCE],
-                          &obj[SLOPE], &obj[FORCE_SS], &obj[BETA], &obj[INPUT_SCALE]))
+                          &obj[SLOPE], &obj[FORCE_SS], &obj[BETA], &obj[INPUT_SCALE],
+                          &obj[LOAD_MAP], &obj[LOAD_SLOPE], &has_load_map))
         return NULL;
     Arr a[N_ARRAYS];
     memset(a, 0, sizeof a);
@@ -177,14 +191,18 @@ static PyObject *run(PyObject *self, PyObject *args)
     Py_ssize_t n_z = dim(&a[Z_IN], 0), n_c = dim(&a[RADIUS], 0);
     Py_ssize_t n_t = dim(&a[SHAKER], 0), n_load = dim(&a[FORCE], 1), n_nu = dim(&a[FORCE], 2);
     Py_ssize_t n_steps = n_t - 1;
+    Py_ssize_t n_u = dim(&a[P1], 1);
     int ok = stride >= 1 && n_t >= 1 && n_load >= 2 && n_nu >= 2 && dim(&a[Z_OUT], 0) == n_z
              && dim(&a[OUT], 1) == n_z && dim(&a[OUT], 0) >= n_steps / stride + 1
              && dim(&a[PHI], 0) == n_z && dim(&a[PHI], 1) == n_z && dim(&a[P1], 0) == n_z
-             && dim(&a[P1], 1) == n_c && dim(&a[P2], 0) == n_z && dim(&a[P2], 1) == n_c
+             && (n_u == n_c || n_u == n_c + 1) && dim(&a[P2], 0) == n_z
+             && dim(&a[P2], 1) == n_u && dim(&a[LOAD_MAP], 0) == n_c
+             && dim(&a[LOAD_MAP], 1) == n_z
              && dim(&a[VELOCITY_MAP], 0) == n_c && dim(&a[VELOCITY_MAP], 1) == n_z
              && dim(&a[FORCE], 0) == n_c && dim(&a[SLOPE], 0) == n_c
              && dim(&a[SLOPE], 1) == n_load && dim(&a[SLOPE], 2) == n_nu;
-    int per_contact[] = {CREEPAGE, LOAD, SHAKER_GAIN, LOAD0, DLOAD, FORCE_SS, BETA, INPUT_SCALE};
+    int per_contact[] = {CREEPAGE, LOAD,     SHAKER_GAIN, LOAD0,      DLOAD,
+                         FORCE_SS, BETA,     INPUT_SCALE, LOAD_SLOPE};
     for (size_t i = 0; ok && i < sizeof per_contact / sizeof *per_contact; i++)
         ok = dim(&a[per_contact[i]], 0) == n_c;
     if (!ok) {
@@ -195,13 +213,14 @@ static PyObject *run(PyObject *self, PyObject *args)
     Params p = {n_z, n_c, n_load, n_nu, data(&a[VELOCITY_MAP]), data(&a[CREEPAGE]),
                 data(&a[RADIUS]), data(&a[LOAD]), data(&a[SHAKER_GAIN]), data(&a[LOAD0]),
                 data(&a[DLOAD]), data(&a[FORCE]), data(&a[SLOPE]), data(&a[FORCE_SS]),
-                data(&a[BETA]), data(&a[INPUT_SCALE]), speed, nu0, dnu};
-    double *work = PyMem_RawMalloc(sizeof(double) * (size_t)(2 * n_z + 3 * n_c + 1));
+                data(&a[BETA]), data(&a[INPUT_SCALE]), data(&a[LOAD_MAP]),
+                data(&a[LOAD_SLOPE]), speed, nu0, dnu, has_load_map, n_u};
+    double *work = PyMem_RawMalloc(sizeof(double) * (size_t)(2 * n_z + 3 * n_u + 1));
     if (work == NULL) {
         release(a, N_ARRAYS);
         return PyErr_NoMemory();
     }
-    double *z = work, *av = work + n_z, *u0 = av + n_z, *u1 = u0 + n_c, *du = u1 + n_c;
+    double *z = work, *av = work + n_z, *u0 = av + n_z, *u1 = u0 + n_u, *du = u1 + n_u;
     const double *shaker = data(&a[SHAKER]), *phi = data(&a[PHI]);
     const double *p1 = data(&a[P1]), *p2 = data(&a[P2]);
     double *out = data(&a[OUT]);
@@ -211,13 +230,13 @@ static PyObject *run(PyObject *self, PyObject *args)
     Py_ssize_t row = 0;
     for (Py_ssize_t k = 0; k < n_steps; k++) {
         residual(z, k, shaker, u0, &p);
-        affine(phi, z, p1, u0, av, n_z, n_c);
+        affine(phi, z, p1, u0, av, n_z, n_u);
         residual(av, k + 1, shaker, u1, &p);
-        for (Py_ssize_t c = 0; c < n_c; c++) du[c] = u1[c] - u0[c];
+        for (Py_ssize_t c = 0; c < n_u; c++) du[c] = u1[c] - u0[c];
         for (Py_ssize_t i = 0; i < n_z; i++) {
-            const double *p2i = p2 + i * n_c;
+            const double *p2i = p2 + i * n_u;
             double add = 0.0;
-            for (Py_ssize_t c = 0; c < n_c; c++) add += p2i[c] * du[c];
+            for (Py_ssize_t c = 0; c < n_u; c++) add += p2i[c] * du[c];
             z[i] = av[i] + add;
         }
         if ((k + 1) % stride == 0) {
@@ -235,7 +254,8 @@ static PyObject *run(PyObject *self, PyObject *args)
 static PyMethodDef METHODS[] = {
     {"run", run, METH_VARARGS,
      "run(z, shaker, stride, out, phi, p1, p2, z_out, velocity_map, creepage, radius, speed, "
-     "load, shaker_gain, load0, nu0, dload, dnu, force, slope, force_ss, beta, input_scale)\n\n"
+     "load, shaker_gain, load0, nu0, dload, dnu, force, slope, force_ss, beta, input_scale, "
+     "load_map, load_slope, has_load_map)\n\n"
      "Advance z over len(shaker) - 1 ETD2RK steps; every stride-th state into out (row 0 = z), "
      "the final state into z_out. Float64 C-contiguous arrays (see dvatool.simulate.kernel)."},
     {NULL, NULL, 0, NULL}};

@@ -151,6 +151,9 @@ class KernelParams(NamedTuple):
     force_ss: np.ndarray
     beta: np.ndarray
     input_scale: np.ndarray
+    load_map: np.ndarray  # (n_c, n_z): dN = load_map @ z (vertical bending; else zeros)
+    load_slope: np.ndarray  # (n_c,) dF/dN linearised with it [-]
+    has_load_map: bool
 
 
 # --------------------------------------------------------------------------------------------
@@ -251,6 +254,8 @@ class Simulation:
         nz = space.a.shape[0]
         extremes = np.array(lo_hi)  # the load range of the tables
         loads = rig.loads[None, :] + rig.shaker_gain[None, :] * extremes[:, None]
+        if space.load_map is not None:  # vertical bending: the loads follow the state
+            loads = np.vstack([loads, self._bending_load_range(excitation, extremes)])
         table, force_tab, slope_tab = self._table(point, loads, nu_points=self.table_points)
         phi, p1, p2 = etd_matrices(space.a, space.p, h)
         if space.channels is None:
@@ -277,6 +282,13 @@ class Simulation:
             force_ss=np.ascontiguousarray(force_ss),
             beta=np.ascontiguousarray(beta),
             input_scale=space.input_scale,
+            load_map=np.ascontiguousarray(
+                np.zeros((ch.size, nz)) if space.load_map is None else space.load_map
+            ),
+            load_slope=np.ascontiguousarray(
+                np.zeros(ch.size) if space.load_slope is None else space.load_slope
+            ),
+            has_load_map=space.load_map is not None,
         )
         z = np.zeros(nz) if initial_state is None else np.array(initial_state, dtype=float)
         n_out = n_steps // output_stride + 1
@@ -298,12 +310,39 @@ class Simulation:
             k += m
             if progress is not None:
                 progress(k / n_steps)
-        del params, table, force_tab, slope_tab  # the tables are not needed for the history
+        del params, force_tab, slope_tab  # the tables are not needed for the history
         steps = np.arange(0, n_steps + 1, output_stride)
         hist = self._history(steps * h, out, shaker_at(0, n_steps + 1, output_stride), n_steps)
+        if space.load_map is not None:  # the loads stayed inside the tables' range?
+            n_c = len(rig.contacts)
+            lo_n = np.array([t.load0 for t in table[:n_c]])
+            hi_n = lo_n + np.array([t.dload * (t.force.shape[0] - 1) for t in table[:n_c]])
+            inside = np.all((hist.normal_force >= lo_n) & (hist.normal_force <= hi_n))
+            hist = replace(hist, out_of_table=hist.out_of_table or not bool(inside))
+        del table
         if not keep_state:
             hist = replace(hist, state=None)
         return hist
+
+    def _bending_load_range(self, excitation: Excitation, extremes: np.ndarray) -> np.ndarray:
+        """The normal loads the tables cover with vertical bending: each contact's static load
+        +- 3 times the linear model's largest |dN_i / dN| over the excitation's band (0 to
+        twice its top frequency for a series; at least 1) times the largest |shaker force|.
+        [N], shape (2, n_c)"""
+        from dvatool.simulate.model import SineSweep, linear_load_response
+
+        rig = self.rig
+        if isinstance(excitation, SineSweep):
+            f_lo = min(excitation.start_hz, excitation.stop_hz)
+            f_hi = max(excitation.start_hz, excitation.stop_hz)
+        elif hasattr(excitation, "frequency"):
+            f_lo = f_hi = float(excitation.frequency)
+        else:
+            f_lo, f_hi = 0.0, 0.05 / self.time_step  # 20 steps per period
+        omega = 2.0 * np.pi * np.linspace(0.5 * f_lo, 1.5 * f_hi, 400)
+        gain = np.abs(linear_load_response(rig, self.point, omega)).max(axis=0)
+        span = 3.0 * np.maximum(gain, 1.0) * float(np.max(np.abs(extremes)))
+        return np.vstack([rig.loads - span, rig.loads + span])
 
     @staticmethod
     def creepage_range(point: OperatingPoint) -> tuple[float, float]:
@@ -381,6 +420,8 @@ class Simulation:
             eq = z @ space.creepage_map[:n_c].T
             nu = point.creepage[None, :] + rig.radii[None, :] * eq / rig.speed
         loads = rig.loads[None, :] + rig.shaker_gain[None, :] * shaker[:, None]
+        if space.load_map is not None:  # vertical bending: dN = load_map @ z
+            loads = loads + z @ space.load_map[:n_c].T
         if rig.relaxation_length > 0.0:
             force = point.force[None, :] + z[:, 2 * rig.n_dof :]
         else:

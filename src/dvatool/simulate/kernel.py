@@ -92,14 +92,22 @@ def _table_force(nu, load, nu0, dnu, load0, dload, force, slope):
 def _residual(z, k, shaker, u, p):
     """Creep law minus its linearisation at each contact (the nonlinear input u)."""
     # p: a KernelParams named tuple (numba compiles attribute access on it)
-    n_c = u.shape[0]
+    # with vertical bending the load also follows the state (load_map, its force's slope
+    # load_slope linearised in L) and P's last column takes the shaker force itself
+    n_c = p.radius.shape[0]
     for c in range(n_c):
         vel = np.dot(p.velocity_map[c], z)
         nu = p.creepage[c] + p.radius[c] * vel / p.speed
         load = p.load[c] + p.shaker_gain[c] * shaker[k]
-        f = _table_force(nu, load, p.nu0, p.dnu, p.load0[c], p.dload[c], p.force[c], p.slope[c])
         lin = p.force_ss[c] + p.beta[c] * p.radius[c] * vel / p.speed
+        if p.has_load_map:
+            d_load = np.dot(p.load_map[c], z)
+            load = load + d_load
+            lin = lin + p.load_slope[c] * d_load
+        f = _table_force(nu, load, p.nu0, p.dnu, p.load0[c], p.dload[c], p.force[c], p.slope[c])
         u[c] = p.input_scale[c] * (f - lin)
+    if u.shape[0] > n_c:
+        u[n_c] = shaker[k]
 
 
 def _store(out, row, z):
@@ -115,9 +123,9 @@ def _run(z, shaker, stride, out, phi, p1, p2, p):
     (row 0 = the initial state). Returns the final state.
     """
     n_steps = shaker.shape[0] - 1
-    n_c = p.radius.shape[0]
-    u0 = np.zeros(n_c)
-    u1 = np.zeros(n_c)
+    n_u = p1.shape[1]
+    u0 = np.zeros(n_u)
+    u1 = np.zeros(n_u)
     row = 0
     _store(out, 0, z)
     for k in range(n_steps):
@@ -200,5 +208,8 @@ def run_steps(z, shaker, stride, out, phi, p1, p2, params, *, kernel: str | None
         f8(p.force_ss),
         f8(p.beta),
         f8(p.input_scale),
+        f8(p.load_map),
+        f8(p.load_slope),
+        int(p.has_load_map),
     )
     return z_out

@@ -224,7 +224,18 @@ class RigModel:
         return np.array([c.static_load for c in self.contacts])
 
     @property
+    def vertical_bending(self) -> bool:
+        """True if the wheelset's vertical modes stand on the contacts' Hertz springs: the
+        shaker then loads the contacts through them, not directly (multibody.py)."""
+        e = self.extension
+        return e is not None and e.bending is not None and e.bending.vertical
+
+    @property
     def shaker_gain(self) -> np.ndarray:
+        """Direct load change of each contact per newton of shaker force (0 with vertical
+        bending: the load then follows the state, ``load_map``). [-]"""
+        if self.vertical_bending:
+            return np.zeros(len(self.contacts))
         return np.array([1.0 if c.shaker else 0.0 for c in self.contacts])
 
 
@@ -283,12 +294,12 @@ def assemble_rig(
     names = tuple(f"q{int(k)}" for k in model.mode_numbers) + tuple(a.name for a in absorbers)
     if extension is not None and extension.has_dofs:
         m_e, c_e, k_e = extra_matrices(extension)
-        n_e = m_e.size
+        n_e = m_e.shape[0]
 
-        def grow(a: np.ndarray, diag: np.ndarray) -> np.ndarray:
+        def grow(a: np.ndarray, block: np.ndarray) -> np.ndarray:
             out = np.zeros((n + n_e, n + n_e))
             out[:n, :n] = a
-            out[n:, n:] = np.diag(diag)
+            out[n:, n:] = block
             return out
 
         mass, damp, stiff = grow(mass, m_e), grow(damp, c_e), grow(stiff, k_e)
@@ -621,6 +632,12 @@ class StateSpace:
     channels: tuple[tuple[int, int], ...] | None = None
     creepage_map: np.ndarray | None = None  # (n_channels, n_z)
     lateral_creepage_map: np.ndarray | None = None  # (n_c, n_z), nu_y deviations
+    # vertical bending: each channel's load deviation ``dN = load_map @ z`` and the load slope
+    # of its force at the operating point (linearised in A), and a last input column of P
+    # that takes the shaker force itself (u = dN(t))
+    load_map: np.ndarray | None = None  # (n_channels, n_z) [N/m ...]
+    load_slope: np.ndarray | None = None  # (n_channels,) [-]
+    shaker_column: bool = False
 
     @property
     def kernel_map(self) -> np.ndarray:
@@ -680,15 +697,25 @@ def _extended_state_space(rig: RigModel, point: OperatingPoint) -> StateSpace:
     a[n:, :n] = -minv @ k_eff
     a[n:, n:] = -minv @ c_eff
     channels = [(c, 0) for c in range(nc)]
-    if "lateral" in rig.dof_names:
+    if "lateral" in rig.dof_names or (np.any(maps.qy) and point.creep_jacobian is not None):
         channels += [(c, 1) for c in range(nc)]
-    p = np.zeros((2 * n, len(channels)))
+    shaker = maps.shaker_vector is not None
+    p = np.zeros((2 * n, len(channels) + (1 if shaker else 0)))
     cmap = np.zeros((len(channels), 2 * n))
     for k, (c, force) in enumerate(channels):
         q = maps.qx if force == 0 else maps.qy
         p[n:, k] = minv @ q[:, c]
         cmap[k, :n] = maps.gx_d[c] * v / r[c]
         cmap[k, n:] = maps.gx_v[c] * v / r[c]
+    load_map = load_slope = None
+    if shaker:
+        p[n:, -1] = minv @ maps.shaker_vector
+        load_map = np.zeros((len(channels), 2 * n))
+        ay = np.zeros(nc) if point.lateral_alpha is None else point.lateral_alpha
+        load_slope = np.empty(len(channels))
+        for k, (c, force) in enumerate(channels):
+            load_map[k, :n] = maps.load_map[c]
+            load_slope[k] = point.alpha[c] if force == 0 else ay[c]
     velocity_map = np.zeros((nc, 2 * n))
     velocity_map[:, n:] = rig.contact_map
     lateral = np.hstack([maps.gy_d, maps.gy_v])
@@ -700,6 +727,9 @@ def _extended_state_space(rig: RigModel, point: OperatingPoint) -> StateSpace:
         channels=tuple(channels),
         creepage_map=cmap,
         lateral_creepage_map=lateral,
+        load_map=load_map,
+        load_slope=load_slope,
+        shaker_column=shaker,
     )
 
 
@@ -710,19 +740,48 @@ def linear_rig_response(rig: RigModel, point: OperatingPoint, omega: np.ndarray)
 
         (-omega^2 M + j omega C_eff + K_eff) x = f_N s,     theta_i' = j omega B x
 
+    With vertical bending the shaker's force enters as the generalised force of its axle box
+    (``shaker_vector``) and the loads follow the state (``dN = load_map @ x``, in K_eff).
+
     Returns
     -------
     ndarray (n_freq, n_c), complex.
     """
-    c_eff, k_eff, f_n = linear_matrices(rig, point)
+    from dvatool.simulate.multibody import creep_maps
+
+    maps = creep_maps(rig, point)
+    c_eff, k_eff, f_n = linear_matrices(rig, point, maps)
     omega = np.asarray(omega, dtype=float)
     jw = 1j * omega
     dyn = (
         -(omega**2)[:, None, None] * rig.mass[None] + jw[:, None, None] * c_eff[None] + k_eff[None]
     )
-    rhs = np.broadcast_to(f_n @ rig.shaker_gain, (omega.size, rig.n_dof))
+    force = f_n @ rig.shaker_gain
+    if maps.shaker_vector is not None:  # vertical bending: the shaker pushes its axle box
+        force = force + maps.shaker_vector
+    rhs = np.broadcast_to(force, (omega.size, rig.n_dof))
     x = np.linalg.solve(dyn, rhs[..., None])[..., 0]
     return jw[:, None] * (x @ rig.contact_map.T)
+
+
+def linear_load_response(rig: RigModel, point: OperatingPoint, omega: np.ndarray) -> np.ndarray:
+    """Normal-load change of each contact per newton of shaker force in the linear model
+    (:func:`linear_rig_response`'s system): the direct shaker gain, or with vertical bending
+    ``load_map @ x``. [-], (n_freq, n_c) complex."""
+    from dvatool.simulate.multibody import creep_maps
+
+    maps = creep_maps(rig, point)
+    omega = np.asarray(omega, dtype=float)
+    if maps.load_map is None:
+        return np.broadcast_to(rig.shaker_gain.astype(complex), (omega.size, len(rig.contacts)))
+    c_eff, k_eff, f_n = linear_matrices(rig, point, maps)
+    jw = 1j * omega
+    dyn = (
+        -(omega**2)[:, None, None] * rig.mass[None] + jw[:, None, None] * c_eff[None] + k_eff[None]
+    )
+    rhs = np.broadcast_to(maps.shaker_vector, (omega.size, rig.n_dof))
+    x = np.linalg.solve(dyn, rhs[..., None])[..., 0]
+    return x @ maps.load_map.T
 
 
 def mechanical_energy(rig: RigModel, state: np.ndarray) -> np.ndarray:

@@ -24,7 +24,7 @@ the equivalent lateral creepage ``lever(N) phi_i`` (:class:`dvatool.wheelrail.cr
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -58,6 +58,75 @@ class Roller:
 
 
 @dataclass(frozen=True)
+class Bending:
+    """The wheelset's bending modes at the contacts (docs/simulate.md "Bending modes at the
+    contacts"). SI units; arrays per contact in the rig's contact order.
+
+    Vertical plane (coordinates ``vertical_names``: the rigid bounce and roll, then the
+    bending modes; w_z upwards, y towards contact 0): each coordinate's upward deflection at
+    the contacts ``w`` and the wheels' roll ``theta_x = dw_z/dy`` (the contact point, r below
+    the axle, moves sideways by ``r theta_x``), its deflection at the shaker's axle box
+    ``w_shaker``. The contacts are linearised Hertz springs ``k_N = 3 N / (2 delta)``
+    (Johnson, *Contact Mechanics*, 1985, Eq. 4.23): ``dN_i = -k_N,i w_i``.
+
+    Lateral plane (horizontal bending, coordinates ``lateral_names``): each mode's fore-aft
+    deflection of the contacts ``u`` (in the sense that the wheelset's yaw psi gives
+    ``u_i = s_i b0 psi``) and the wheels' rotation about the vertical axis ``theta_z`` (in
+    psi's sense); ``u_box`` its fore-aft deflection at the axle box on each contact's side,
+    where [rig.suspension]'s longitudinal springs and dampers act on it.
+    """
+
+    vertical_names: tuple[str, ...] = ()
+    vertical_mass: np.ndarray = field(default_factory=lambda: np.zeros(0))  # [kg | kg m^2]
+    vertical_damping: np.ndarray = field(default_factory=lambda: np.zeros(0))  # modal [N s/m]
+    vertical_stiffness: np.ndarray = field(default_factory=lambda: np.zeros(0))  # modal [N/m]
+    w: np.ndarray = field(default_factory=lambda: np.zeros((2, 0)))  # (n_c, n_v) [-]
+    theta_x: np.ndarray = field(default_factory=lambda: np.zeros((2, 0)))  # (n_c, n_v) [1/m]
+    w_shaker: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (n_v,) [-]
+    normal_stiffness: np.ndarray = field(default_factory=lambda: np.zeros(2))  # k_N [N/m]
+    lateral_names: tuple[str, ...] = ()
+    lateral_mass: np.ndarray = field(default_factory=lambda: np.zeros(0))  # [kg]
+    lateral_damping: np.ndarray = field(default_factory=lambda: np.zeros(0))  # [N s/m]
+    lateral_stiffness: np.ndarray = field(default_factory=lambda: np.zeros(0))  # [N/m]
+    u: np.ndarray = field(default_factory=lambda: np.zeros((2, 0)))  # (n_c, n_l) [-]
+    theta_z: np.ndarray = field(default_factory=lambda: np.zeros((2, 0)))  # (n_c, n_l) [1/m]
+    u_box: np.ndarray = field(default_factory=lambda: np.zeros((2, 0)))  # (2, n_l) [-]
+
+    @property
+    def vertical(self) -> bool:
+        return len(self.vertical_names) > 0
+
+    def names(self) -> tuple[str, ...]:
+        return self.vertical_names + self.lateral_names
+
+    def blocks(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Mass, damping and stiffness of the bending coordinates (vertical, then lateral),
+        the contacts' Hertz springs ``w^T diag(k_N) w`` on the vertical ones. [SI]"""
+        m = np.concatenate([self.vertical_mass, self.lateral_mass])
+        c = np.concatenate([self.vertical_damping, self.lateral_damping])
+        k = np.diag(np.concatenate([self.vertical_stiffness, self.lateral_stiffness]))
+        n_v = len(self.vertical_names)
+        k[:n_v, :n_v] += self.w.T @ (self.normal_stiffness[:, None] * self.w)
+        return np.diag(m), np.diag(c), k
+
+
+def rigid_vertical_modes(
+    mass: float, roll_inertia: float, half_gauge: float, shaker_arm: float, shaker: int
+) -> dict:
+    """The wheelset's rigid bounce (w = 1) and roll (w = y, theta_x = 1) at contacts
+    ``y_i = s_i b0`` and at the shaker's axle box ``y = s_shaker arm``: names, modal masses
+    [kg, kg m^2], ``w`` (n_c, 2), ``theta_x`` (n_c, 2) [1/m] and ``w_shaker`` (2,)."""
+    y = SIDES * half_gauge
+    return {
+        "names": ("bounce", "roll"),
+        "mass": np.array([mass, roll_inertia]),
+        "w": np.column_stack([np.ones(2), y]),
+        "theta_x": np.column_stack([np.zeros(2), np.ones(2)]),
+        "w_shaker": np.array([1.0, SIDES[shaker] * shaker_arm]),
+    }
+
+
+@dataclass(frozen=True)
 class Extension:
     """What the rig has beyond the torsion: the DOFs, the geometry and the steady spin.
 
@@ -68,7 +137,7 @@ class Extension:
     conicity : gamma (rolling radius per metre of lateral displacement). [-]
     spin : steady spin creepage of each contact, phi_i (None: no spin). [1/m]
     spin_coupling : the contacts' :class:`~dvatool.wheelrail.creep.SpinCoupling` (with spin).
-    roller_radius : R, for the spin of the roller's rotation. [m]
+    bending : the wheelset's bending modes at the contacts (None: rigid in bending).
     """
 
     suspension: Suspension | None = None
@@ -77,11 +146,13 @@ class Extension:
     conicity: float = 0.0
     spin: np.ndarray | None = None
     spin_coupling: object | None = None
+    bending: Bending | None = None
 
     @property
     def has_dofs(self) -> bool:
         s = self.suspension
-        return self.roller is not None or (s is not None and (s.lateral or s.yaw))
+        b = self.bending is not None and len(self.bending.names()) > 0
+        return b or self.roller is not None or (s is not None and (s.lateral or s.yaw))
 
     def dof_names(self) -> tuple[str, ...]:
         s = self.suspension
@@ -92,6 +163,8 @@ class Extension:
             out.append("yaw")
         if self.roller is not None:
             out.append("roller")
+        if self.bending is not None:
+            out.extend(self.bending.names())
         return tuple(out)
 
 
@@ -107,8 +180,9 @@ def steady_spin(conicity: float, contact_angle: float | None, r0: float, roller_
 
 
 def extra_matrices(ext: Extension) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Diagonal mass, damping and stiffness entries of the new DOFs (order of
-    :meth:`Extension.dof_names`). [kg | kg m^2], [N s/m | N m s/rad], [N/m | N m/rad]"""
+    """Mass, damping and stiffness of the new DOFs (order of :meth:`Extension.dof_names`):
+    diagonal, except the bending coordinates' stiffness, coupled by the contacts' Hertz
+    springs. [kg | kg m^2], [N s/m | N m s/rad], [N/m | N m/rad]"""
     m, c, k = [], [], []
     s = ext.suspension
     if s is not None and s.lateral:
@@ -123,7 +197,28 @@ def extra_matrices(ext: Extension) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         m.append(ext.roller.inertia)
         c.append(ext.roller.drive_damping)
         k.append(ext.roller.drive_stiffness)
-    return np.array(m), np.array(c), np.array(k)
+    out = [np.diag(np.array(a, dtype=float)) for a in (m, c, k)]
+    if ext.bending is not None and ext.bending.names():
+        from scipy.linalg import block_diag
+
+        out = [block_diag(a, b) for a, b in zip(out, ext.bending.blocks(), strict=True)]
+        bend = ext.bending
+        if s is not None and bend.lateral_names:
+            # the axle boxes' longitudinal springs on the fore-aft deflection (and the yaw):
+            # energy k_x sum_b u_b^2 / 2 with u_b = s_b d_b psi + u_box,b . eta
+            names = ext.dof_names()
+            first = names.index(bend.lateral_names[0])
+            g = np.zeros((2, len(names)))
+            g[:, first : first + len(bend.lateral_names)] = bend.u_box
+            if s.yaw:
+                g[:, names.index("yaw")] = SIDES * s.half_spacing
+            extra = g.T @ g
+            if s.yaw:  # the yaw's own 2 k_x d_b^2 is already on the diagonal
+                j = names.index("yaw")
+                extra[j, j] = 0.0
+            out[1] = out[1] + s.longitudinal_damping * extra
+            out[2] = out[2] + s.longitudinal_stiffness * extra
+    return out[0], out[1], out[2]
 
 
 @dataclass(frozen=True)
@@ -142,6 +237,8 @@ class CreepMaps:
     qx: np.ndarray  # (n, n_c)
     qy: np.ndarray
     lever_stiffness: np.ndarray  # (n, n), added to K on the left-hand side
+    load_map: np.ndarray | None = None  # (n_c, n): dN_i = load_map @ x (vertical bending)
+    shaker_vector: np.ndarray | None = None  # (n,): generalised force per N of shaker
 
 
 def creep_maps(rig, point) -> CreepMaps:
@@ -179,7 +276,29 @@ def creep_maps(rig, point) -> CreepMaps:
         j = names.index("roller")
         gx_v[:, j] = -ext.roller.radius / v
         qx[j, :] = ext.roller.radius
-    return CreepMaps(gx_d, gx_v, gy_d, gy_v, qx, qy, lever)
+    load_map = shaker = None
+    bend = ext.bending
+    if bend is not None and bend.names():
+        n_v = len(bend.vertical_names)
+        first = names.index(bend.names()[0])
+        vert = slice(first, first + n_v)
+        lat = slice(first + n_v, first + n_v + len(bend.lateral_names))
+        # vertical plane: dN = -k_N w; the contact moves sideways by r theta_x (nu_y -= ...'/V)
+        if n_v:
+            load_map = np.zeros((nc, n))
+            load_map[:, vert] = -bend.normal_stiffness[:, None] * bend.w
+            shaker = np.zeros(n)
+            shaker[vert] = -bend.w_shaker  # the shaker pushes the axle box down
+            side = r[:, None] * bend.theta_x
+            gy_v[:, vert] = -side / v
+            qy[vert, :] = side.T
+        # lateral plane: fore-aft deflection u (as the yaw's s_i b0 psi), wheel yaw theta_z
+        # (as psi: lateral creepage, and spin -theta_z'/V)
+        gx_v[:, lat] = bend.u / v
+        qx[lat, :] = -bend.u.T
+        gy_d[:, lat] = bend.theta_z
+        gy_v[:, lat] = -lever_spin[:, None] * bend.theta_z / v
+    return CreepMaps(gx_d, gx_v, gy_d, gy_v, qx, qy, lever, load_map, shaker)
 
 
 def linear_matrices(rig, point, maps: CreepMaps | None = None):
@@ -203,4 +322,57 @@ def linear_matrices(rig, point, maps: CreepMaps | None = None):
     c_eff = rig.damping - maps.qx @ fx_v - maps.qy @ fy_v
     k_eff = rig.stiffness - maps.qx @ fx_d - maps.qy @ fy_d + maps.lever_stiffness
     f_n = maps.qx * ax[None, :] + maps.qy * ay[None, :]
+    if maps.load_map is not None:  # the creep forces' load slopes on the bending's dN
+        k_eff = k_eff - f_n @ maps.load_map
     return c_eff, k_eff, f_n
+
+
+def bending_modal_list(
+    stations,
+    shafts,
+    contacts: tuple[str, str],
+    axle_boxes: tuple[str, str],
+    shaker: int,
+    *,
+    count: int = 2,
+    damping_ratio: float = 0.0,
+) -> dict:
+    """``[rig.bending]``'s modal data from a shaft line
+    (:func:`dvatool.model.bending.bending_modes`): the first ``count`` free-free bending modes
+    of each plane with their shapes at the ``contacts`` (contact 0 on the side y > 0) and at
+    the ``axle_boxes`` (one per contact's side; the shaker on contact ``shaker``'s), the
+    wheelset's mass and its roll inertia about the longitudinal axis through the contacts'
+    midpoint, and the shaker's lateral arm. The rotations are ``dw/dy`` with y from
+    that midpoint towards contact 0 (bending.py's ``dw/ds`` times the sign of ds/dy).
+    [kg, kg m^2, m; Hz, kg, -, 1/m]"""
+    from dvatool.model.bending import assemble_bending_line, bending_modes
+
+    modes = bending_modes(stations, shafts, count=count)
+    pos = dict(zip(modes.stations, modes.positions_m, strict=True))
+    centre = 0.5 * (pos[contacts[0]] + pos[contacts[1]])
+    sigma = 1.0 if pos[contacts[0]] > centre else -1.0
+    line = assemble_bending_line(stations, shafts)
+    roll = np.zeros(line.mass.shape[0])
+    roll[0::2] = sigma * (line.x - centre)
+    roll[1::2] = sigma
+    idx = {n: i for i, n in enumerate(modes.stations)}
+    out = []
+    for k in range(modes.n_modes):
+        entry = {
+            "plane": modes.planes[k],
+            "frequency": float(modes.frequencies_hz[k]),
+            "damping_ratio": float(damping_ratio),
+            "modal_mass": float(modes.modal_masses[k]),
+            "shape": {c: float(modes.shapes[idx[c], k]) for c in contacts},
+            "rotation": {c: float(sigma * modes.rotations[idx[c], k]) for c in contacts},
+            "axle_box_shape": {
+                c: float(modes.shapes[idx[b], k]) for c, b in zip(contacts, axle_boxes, strict=True)
+            },
+        }
+        out.append(entry)
+    return {
+        "wheelset_mass": float(line.total_mass),
+        "roll_inertia": float(roll @ line.mass @ roll),
+        "shaker_arm": float(abs(pos[axle_boxes[shaker]] - centre)),
+        "modes": out,
+    }

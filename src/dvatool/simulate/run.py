@@ -170,7 +170,7 @@ def rig_setup(config: Config, file: str | None = None) -> RigSetup:
         )
         combined = CombinedCreepLaw(law, lateral_coefficient=lateral)
     stride = max(int(round(1.0 / (rig.solver.output_rate_hz * rig.solver.time_step))), 1)
-    extension = rig_extension(rig, r0)
+    extension = rig_extension(rig, r0, contacts=contacts, shaker=shaker)
     return RigSetup(
         model=model,
         absorbers=absorbers,
@@ -194,14 +194,93 @@ def rig_setup(config: Config, file: str | None = None) -> RigSetup:
     )
 
 
-def rig_extension(rig: Any, nominal_radius: float) -> Extension | None:
+def rig_bending(rig: Any, nominal_radius: float, contacts: list[Contact], shaker: int):
+    """The :class:`~dvatool.simulate.multibody.Bending` of ``[rig.bending]``: its modes'
+    shapes at the contacts (contact order), the rigid bounce and roll with vertical modes,
+    and each contact's linearised Hertz stiffness ``k_N = 3 N / (2 delta)`` at its static
+    load (:func:`dvatool.wheelrail.contact.hertz_contact`, Johnson 1985 §4.2)."""
+    from dvatool.simulate.multibody import Bending, rigid_vertical_modes
+    from dvatool.wheelrail.contact import hertz_contact
+
+    b = rig.bending
+    names = [c.station for c in contacts]
+    out: dict[str, Any] = {}
+    for plane in ("vertical", "lateral"):
+        modes = [m for m in b.modes if m.plane == plane]
+        omega = np.array([2.0 * np.pi * m.frequency for m in modes])
+        mass = np.array([m.modal_mass for m in modes])
+        shape = np.array([[m.shape.get(n, 0.0) for m in modes] for n in names]).reshape(2, -1)
+        rot = np.array([[m.rotation.get(n, 0.0) for m in modes] for n in names]).reshape(2, -1)
+        box = np.array(
+            [[m.axle_box_shape.get(n, m.shape.get(n, 0.0)) for m in modes] for n in names]
+        ).reshape(2, -1)
+        zeta = np.array([m.damping_ratio for m in modes])
+        labels = tuple(f"bend_{plane[0]}{i + 1}" for i in range(len(modes)))
+        if plane == "vertical" and modes:
+            sh = box[shaker]
+            arm = b.shaker_arm if b.shaker_arm is not None else float(rig.half_gauge)
+            rigid = rigid_vertical_modes(
+                b.wheelset_mass, b.roll_inertia, float(rig.half_gauge), arm, shaker
+            )
+
+            def pick(key: str, spin=rig.spin):
+                own = getattr(b, key)
+                return own if own is not None or spin is None else getattr(spin, key)
+
+            k_n = np.array(
+                [
+                    hertz_contact(
+                        c.static_load,
+                        wheel_radius=c.rolling_radius,
+                        rail_crown_radius=pick("roller_crown_radius"),
+                        youngs_modulus=b.youngs_modulus,
+                        poisson_ratio=b.poisson_ratio,
+                        wheel_profile_radius=pick("wheel_profile_radius"),
+                        rail_longitudinal_radius=pick("roller_radius"),
+                        root_finder="bisection",
+                    ).stiffness
+                    for c in contacts
+                ]
+            )
+            out.update(
+                vertical_names=rigid["names"] + labels,
+                vertical_mass=np.concatenate([rigid["mass"], mass]),
+                vertical_damping=np.concatenate([np.zeros(2), 2.0 * zeta * omega * mass]),
+                vertical_stiffness=np.concatenate([np.zeros(2), mass * omega**2]),
+                w=np.hstack([rigid["w"], shape]),
+                theta_x=np.hstack([rigid["theta_x"], rot]),
+                w_shaker=np.concatenate([rigid["w_shaker"], sh]),
+                normal_stiffness=k_n,
+            )
+        elif plane == "lateral" and modes:
+            out.update(
+                lateral_names=labels,
+                lateral_mass=mass,
+                lateral_damping=2.0 * zeta * omega * mass,
+                lateral_stiffness=mass * omega**2,
+                u=shape,
+                theta_z=rot,
+                u_box=box,
+            )
+    return Bending(**out)
+
+
+def rig_extension(
+    rig: Any,
+    nominal_radius: float,
+    *,
+    contacts: list[Contact] | None = None,
+    shaker: int = 1,
+) -> Extension | None:
     """The :class:`~dvatool.simulate.multibody.Extension` of ``[rig.suspension]``,
-    ``[rig.roller]`` and ``[rig.spin]`` (None without any of them)."""
+    ``[rig.roller]``, ``[rig.spin]`` and ``[rig.bending]`` (None without any of them;
+    ``contacts`` and ``shaker`` are needed with ``[rig.bending]``)."""
     from dvatool.simulate.multibody import Roller, Suspension, steady_spin
     from dvatool.wheelrail.contact import hertz_contact
     from dvatool.wheelrail.creep import spin_coupling
 
-    if rig.suspension is None and rig.roller is None and rig.spin is None:
+    bending = getattr(rig, "bending", None)
+    if rig.suspension is None and rig.roller is None and rig.spin is None and bending is None:
         return None
     sus = None
     if rig.suspension is not None:
@@ -245,6 +324,9 @@ def rig_extension(rig: Any, nominal_radius: float) -> Extension | None:
         conicity=float(rig.conicity),
         spin=spin,
         spin_coupling=coupling,
+        bending=None
+        if bending is None or contacts is None
+        else rig_bending(rig, nominal_radius, contacts, shaker),
     )
 
 

@@ -125,6 +125,50 @@ class RigSpinSpec(Section):
     ] = 0.25
 
 
+class RigBendingModeSpec(Section):
+    """One ``[[rig.bending.modes]]`` entry: a free-free bending mode of the wheelset, its shape
+    at the contacts in the rig's frame (docs/simulate.md "Bending modes at the contacts")."""
+
+    plane: Literal["vertical", "lateral"]  # vertical: deflects z; lateral: deflects x (fore-aft)
+    frequency: Annotated[Positive, _assumed(FREQUENCY)]  # Hz, free-free natural frequency
+    damping_ratio: Annotated[  # -, modal damping
+        Fraction, Quantity(RATIO, unchecked=NOT_REVIEWED)
+    ] = 0.0
+    modal_mass: Annotated[Positive, _assumed(MASS)]  # kg, for the shapes below
+    # per contact station: vertical plane, the upward deflection w_z; lateral plane, the
+    # fore-aft deflection u (in the sense the wheelset's yaw moves contact 0) [-]
+    shape: dict[str, Number]
+    # per contact station: vertical plane, the wheel's roll dw_z/dy about the longitudinal
+    # axis (y towards contact 0); lateral plane, its rotation about the vertical axis in the
+    # sense of the wheelset's yaw [1/m]
+    rotation: dict[str, Number] = {}
+    # per contact station: the deflection (as ``shape``) at the axle box on that side: the
+    # shaker's point (vertical) or where [rig.suspension]'s longitudinal springs act
+    # (lateral); default: ``shape`` (the box above its contact) [-]
+    axle_box_shape: dict[str, Number] = {}
+
+
+class RigBendingSpec(Section):
+    """``[rig.bending]``: the wheelset's bending modes at the contacts (vertical: on the
+    linearised Hertz normal stiffness of each contact, the shaker at its axle box; lateral:
+    fore-aft deflection and wheel yaw), with the wheelset's rigid bounce and roll on the
+    contacts when a vertical mode is given (docs/simulate.md)."""
+
+    modes: list[RigBendingModeSpec]
+    wheelset_mass: Annotated[Positive | None, _assumed(MASS)] = None  # kg, bounce (vertical)
+    roll_inertia: Annotated[Positive | None, _assumed(INERTIA)] = None  # kg m^2, roll
+    shaker_arm: Annotated[  # m, lateral distance of the shaker's axle box from the centre
+        Positive | None, _assumed(LENGTH)
+    ] = None  # default: half_gauge (the shaker above its contact)
+    roller_radius: Annotated[Positive | None, _assumed(LENGTH)] = None  # m, Hertz (or spin's)
+    roller_crown_radius: Annotated[Positive | None, _assumed(LENGTH)] = None  # m (or spin's)
+    wheel_profile_radius: Annotated[Positive | None, _assumed(LENGTH)] = None  # m (or spin's)
+    youngs_modulus: Annotated[Positive, _assumed(MODULUS)] = 2.1e11  # Pa, steel (Hertz)
+    poisson_ratio: Annotated[  # -, steel (Hertz)
+        Fraction, Quantity(RATIO, unchecked="rig_problems: must be < 0.5")
+    ] = 0.3
+
+
 class RigSpec(Section):
     speed: Annotated[  # roller surface speed V
         Positive, Quantity(SPEED, plausible=(0.1, 100.0), what="a rig speed", slips=(KMH,))
@@ -164,6 +208,7 @@ class RigSpec(Section):
     suspension: RigSuspensionSpec | None = None  # lateral and yaw DOFs
     roller: RigRollerSpec | None = None  # roller inertia and drive compliance
     spin: RigSpinSpec | None = None  # spin creepage
+    bending: RigBendingSpec | None = None  # the wheelset's bending modes at the contacts
 
 
 def rig_problems(config: Config, stations: list[str]) -> list[Problem]:
@@ -233,6 +278,7 @@ def rig_problems(config: Config, stations: list[str]) -> list[Problem]:
         )
     out.extend(_load_transfer_problems(config))
     out.extend(_multibody_problems(config))
+    out.extend(_bending_problems(config, contacts))
     ex = rig.excitation
     if ex.kind == "dwell" and ex.frequency_hz is None:
         out.append(Problem("rig.excitation.frequency_hz", 'missing: kind "dwell" needs it'))
@@ -359,13 +405,83 @@ def _multibody_problems(config: Config) -> list[Problem]:
                     f"must be < 1 rad (got {show_value(rig.spin.contact_angle)}; in radians?)",
                 )
             )
-    extended = sus is not None or rig.roller is not None or rig.spin is not None
+    extended = any(x is not None for x in (sus, rig.roller, rig.spin, rig.bending))
     if extended and rig.relaxation_length > 0.0:
         out.append(
             Problem(
                 "rig.relaxation_length",
-                "must be 0 with [rig.suspension], [rig.roller] or [rig.spin] "
+                "must be 0 with [rig.suspension], [rig.roller], [rig.spin] or [rig.bending] "
                 f"(quasi-static creep) (got {show_value(rig.relaxation_length)})",
             )
         )
+    return out
+
+
+def _bending_problems(config: Config, contacts: list[str]) -> list[Problem]:
+    """Rules of ``[rig.bending]``: shapes at the contact stations, the vertical modes' rigid
+    bounce and roll, the Hertz contact's geometry."""
+    rig = config.rig
+    assert rig is not None
+    bend = rig.bending
+    if bend is None:
+        return []
+    out: list[Problem] = []
+    vertical = [m for m in bend.modes if m.plane == "vertical"]
+    if not bend.modes:
+        out.append(Problem("rig.bending.modes", "missing: give at least one mode"))
+    for i, m in enumerate(bend.modes):
+        for key in ("shape", "rotation", "axle_box_shape"):
+            for name in getattr(m, key):
+                if name not in contacts:
+                    out.append(
+                        Problem(
+                            f"rig.bending.modes[{i}].{key}.{name}",
+                            f"not a contact station{did_you_mean(name, contacts)}; contacts "
+                            f"are {', '.join(contacts)}",
+                        )
+                    )
+        if not m.shape and not m.rotation:
+            out.append(
+                Problem(
+                    f"rig.bending.modes[{i}].shape", "missing: the mode's shape at the contacts"
+                )
+            )
+    if vertical:
+        for key in ("wheelset_mass", "roll_inertia"):
+            if getattr(bend, key) is None:
+                out.append(
+                    Problem(
+                        f"rig.bending.{key}",
+                        "missing: vertical modes need the wheelset's rigid bounce and roll on "
+                        "the contacts",
+                    )
+                )
+        if rig.half_gauge is None:
+            out.append(Problem("rig.half_gauge", "missing: vertical bending modes need it"))
+        spin = rig.spin
+        for key in ("roller_radius", "roller_crown_radius"):
+            if getattr(bend, key) is None and (spin is None or getattr(spin, key) is None):
+                out.append(
+                    Problem(
+                        f"rig.bending.{key}",
+                        "missing: the Hertz normal stiffness of the contacts needs it (or "
+                        "[rig.spin]'s)",
+                    )
+                )
+        if bend.poisson_ratio >= 0.5:
+            out.append(
+                Problem(
+                    "rig.bending.poisson_ratio",
+                    f"must be < 0.5 (got {show_value(bend.poisson_ratio)})",
+                )
+            )
+    if any(m.plane == "lateral" for m in bend.modes) or vertical:
+        if not (config.creep and config.creep.combined):
+            out.append(
+                Problem(
+                    "rig.bending",
+                    "needs [creep] combined = true (the modes move the contacts sideways and "
+                    "yaw the wheels: lateral creep forces)",
+                )
+            )
     return out
