@@ -138,22 +138,44 @@ def bound_point(point: OperatingPoint, damping: ContactDamping) -> OperatingPoin
 def first_torsion_eigen(rig, point: OperatingPoint) -> tuple[float, float]:
     """Natural frequency [Hz] and damping ratio [-] of the linearised rig's first torsion.
 
-    The eigenvalue of the state matrix (:func:`dvatool.simulate.model.state_space`: modal and
-    absorber damping, every contact and, on an extended rig, the lateral/yaw/roller couplings)
-    whose eigenvector has the largest share of the first torsion's modal velocity (mass
-    weighted); ``zeta = -Re(lambda) / |lambda|``. With the contacts' damping alone on a
-    torsion-only rig it is about ``zeta_c`` plus the modal damping when both are small; an
-    overdamped torsion (zeta >= 1) has a real eigenvalue.
+    The eigenvalues of the state matrix (:func:`dvatool.simulate.model.state_space`: modal and
+    absorber damping, every contact and, on an extended rig, the lateral/yaw/roller/bending
+    couplings), each weighted by its participation in the first torsion's modal coordinate
+    q1 (Perez-Arriaga, Verghese & Schweppe, IEEE Trans. PAS 101, 1982: ``p_k = |l_k,j r_k,j|``
+    with left and right eigenvectors ``L R = I``, summed over q1's displacement and velocity
+    states; scale-free, and the p_k of all eigenvalues sum to at least 2). Candidates: each
+    complex pair (its two conjugates' participation) and the pair of real eigenvalues with
+    the largest participation (an overdamped torsion). The one with the larger participation
+    is the torsion: a complex pair gives ``f = |lambda| / 2 pi``, ``zeta = -Re(lambda) /
+    |lambda|``; a real pair ``lambda_1, lambda_2 < 0`` the overdamped oscillator's
+    ``omega_n = sqrt(lambda_1 lambda_2)``, ``zeta = -(lambda_1 + lambda_2) / (2 omega_n)``
+    (> 1), continuous with the complex pair's through critical damping. With the contacts'
+    damping alone on a torsion-only rig zeta is about ``zeta_c`` plus the modal damping when
+    both are small.
     """
     from dvatool.simulate.model import state_space
 
     space = state_space(rig, point)
     n = rig.n_dof
-    lam, vec = np.linalg.eig(space.a)
+    lam, right = np.linalg.eig(space.a)
+    left = np.linalg.inv(right)
     j = rig.dof_names.index("q1")
-    velocity = vec[n : 2 * n] * np.sqrt(np.diag(rig.mass))[:, None]
-    share = np.abs(velocity[j]) ** 2 / np.maximum(np.sum(np.abs(velocity) ** 2, axis=0), 1e-300)
-    share = np.where(lam.imag >= 0.0, share, -1.0)
-    k = int(np.argmax(share))
-    mag = float(abs(lam[k]))
-    return mag / (2.0 * np.pi), float(-lam[k].real / mag) if mag > 0 else 0.0
+    part = np.abs(left[:, j] * right[j, :]) + np.abs(left[:, n + j] * right[n + j, :])
+    scale = max(float(np.abs(lam).max()), 1.0)
+    real = np.abs(lam.imag) <= 1e-9 * scale
+    pair_part, pair = -1.0, None
+    upper = np.flatnonzero(~real & (lam.imag > 0.0))
+    if upper.size:
+        k = int(upper[np.argmax(part[upper])])
+        pair_part, pair = 2.0 * float(part[k]), k
+    reals = np.flatnonzero(real & (lam.real < 0.0))
+    if reals.size >= 2:
+        best = reals[np.argsort(part[reals])[::-1][:2]]
+        if float(part[best].sum()) > pair_part:
+            l1, l2 = (float(lam[b].real) for b in best)
+            omega_n = np.sqrt(l1 * l2)
+            return omega_n / (2.0 * np.pi), float(-(l1 + l2) / (2.0 * omega_n))
+    if pair is None:
+        return 0.0, 0.0
+    mag = float(abs(lam[pair]))
+    return mag / (2.0 * np.pi), float(-lam[pair].real / mag) if mag > 0 else 0.0
