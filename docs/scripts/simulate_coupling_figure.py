@@ -1,7 +1,8 @@
 """The figure of docs/simulate.md "Why the spectrum peaks where it does": the linear model's
 rotational velocity of the measured wheel per newton of shaker force, without and with the
-absorber, for the torsion-only rig, the lateral DOF alone, the yaw DOF alone, the shipped
-config (lateral + yaw + spin) and the shipped config on a suspension 100 times stiffer (the
+absorber, for the torsion-only rig, the lateral DOF alone, the yaw DOF alone, lateral + yaw +
+spin (the shipped config before [rig.bending]), the bending modes alone, the shipped config
+(lateral + yaw + spin + bending) and the shipped config on a suspension 100 times stiffer (the
 bench's adjusting devices holding the wheelset). Linear model only
 (:func:`dvatool.simulate.model.linear_rig_response`, the operating point of each variant).
 
@@ -26,9 +27,10 @@ RIG = Path(__file__).resolve().parents[2] / "configs" / "ltn_inrets_rig.toml"
 def variants() -> list[tuple[str, dict]]:
     shipped = load_config(RIG).model_dump(exclude_none=True)
     torsion = copy.deepcopy(shipped)
-    for key in ("suspension", "roller", "spin"):
+    for key in ("suspension", "roller", "spin", "bending"):
         torsion["rig"].pop(key, None)
     sus, spin = shipped["rig"]["suspension"], shipped["rig"]["spin"]
+    bend = shipped["rig"]["bending"]
 
     def with_sections(**sections) -> dict:
         raw = copy.deepcopy(torsion)
@@ -44,8 +46,13 @@ def variants() -> list[tuple[str, dict]]:
         ("torsion only", torsion),
         ("lateral DOF alone", with_sections(suspension={**sus, "yaw": False})),
         ("yaw DOF alone", with_sections(suspension={**sus, "lateral": False})),
-        ("shipped: lateral + yaw + spin", shipped),
-        ("shipped, suspension x100 stiffer", with_sections(suspension=stiff, spin=spin)),
+        ("lateral + yaw + spin (no bending)", with_sections(suspension=sus, spin=spin)),
+        ("bending alone", with_sections(bending=bend)),
+        ("shipped: lateral + yaw + spin + bending", shipped),
+        (
+            "shipped, suspension x100 stiffer",
+            with_sections(suspension=stiff, spin=spin, bending=bend),
+        ),
     ]
 
 
@@ -96,7 +103,7 @@ def plot(freq, rows, path: str) -> None:
 
 
 def main() -> None:
-    freq = np.linspace(80.0, 320.0, 2401)
+    freq = np.linspace(80.0, 400.0, 3201)
     rows = responses(freq)
     for label, off, on in rows:
         band = (freq >= 170) & (freq <= 250)

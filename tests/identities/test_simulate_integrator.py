@@ -136,3 +136,39 @@ def test_full_scale_image_has_the_same_creepage(setup):
         atol=1e-6 * np.abs(bench.wheel_velocity).max(),
     )
     assert f1 / e == pytest.approx(58.6225)
+
+
+@pytest.mark.slow  # Radau with the creep law in Python: ~5 min per case on a loaded machine
+@pytest.mark.parametrize("sections", [("suspension", "spin"), ("suspension", "spin", "bending")])
+def test_etd_matches_radau_on_the_multibody_rig(sections):
+    """The extended rig (lateral, yaw, spin; with and without the bending modes) 0.1 s at the
+    first torsion frequency, 40 N, absorber on: wheel velocities, creepages and normal loads
+    within 1 % of the peak fluctuation of scipy's Radau on the same model with the exact creep
+    law (Simulation.rhs: A z + P u with u from the creep functions, not the tables)."""
+    from dvatool.config import parse_config
+    from dvatool.simulate.run import simulation
+
+    raw = load_config(RIG).model_dump(exclude_none=True)
+    for key in ("suspension", "roller", "spin", "bending"):
+        if key not in sections:
+            raw["rig"].pop(key, None)
+    sim = simulation(rig_setup(parse_config(raw), str(RIG)), with_absorbers=True)
+    assert sim.rig.extended
+    ex = Dwell(40.0, 234.49, 0.1)
+    hist = sim.run(ex, output_stride=4)
+    ref = sim.radau_reference(ex, hist.time).T
+    space = sim.space
+    n_c = len(sim.rig.contacts)
+    checks = {
+        "wheel velocity": (hist.wheel_velocity, ref @ space.velocity_map.T),
+        "creepage": (
+            hist.creepage,
+            sim.point.creepage + sim.rig.radii * (ref @ space.creepage_map[:n_c].T) / sim.rig.speed,
+        ),
+    }
+    if space.load_map is not None:
+        checks["normal load"] = (hist.normal_force, sim.rig.loads + ref @ space.load_map[:n_c].T)
+    for what, (got, want) in checks.items():
+        fluct = np.abs(want - want.mean(axis=0)).max(axis=0)
+        err = np.abs(got - want).max(axis=0) / fluct
+        assert np.all(err < 0.01), f"ETD2RK vs Radau, {what}: {err}"

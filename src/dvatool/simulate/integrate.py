@@ -450,11 +450,12 @@ class Simulation:
         )
 
     def rhs(self, excitation: Excitation) -> Callable[[float, np.ndarray], np.ndarray]:
-        """Right-hand side of the same model with the exact creep law (for solve_ivp checks;
-        the torsion-only rig)."""
+        """Right-hand side of the same model with the exact creep law (for solve_ivp checks).
+        On an extended rig (lateral/yaw/roller/spin/bending) it is the state space's
+        ``A z + P u(z, t)`` with u from the exact creep functions instead of the tables."""
         rig, point = self.rig, self.point
         if rig.extended:
-            raise ValueError("the Radau reference covers the torsion-only rig")
+            return self._extended_rhs(excitation)
         n = rig.n_dof
         r, v = rig.radii, rig.speed
         minv = 1.0 / np.diag(rig.mass)
@@ -481,6 +482,8 @@ class Simulation:
         """Jacobian of :meth:`rhs` (the linear part with the local creep slope beta(nu))."""
         rig, point, space = self.rig, self.point, self.space
         r, v = rig.radii, rig.speed
+        if rig.extended:
+            return self._extended_rhs(excitation, jacobian=True)
 
         def jac(t: float, z: np.ndarray) -> np.ndarray:
             vel = space.velocity_map @ z
@@ -491,6 +494,59 @@ class Simulation:
             return space.a + space.p @ (du[:, None] * space.velocity_map)
 
         return jac
+
+    def _channels(self):
+        """Per kernel channel of an extended rig: contact, its exact creep function (F, dF/dnu,
+        dF/dN), steady force and slopes (as :meth:`run` gives the kernel)."""
+        point, space = self.point, self.space
+        out = []
+        for k, (i, which) in enumerate(space.channels):
+            if which == 1:
+                creep = self.lateral_creeps[i]
+                f_ss, beta = point.lateral_force[i], point.creep_jacobian[i, 1, 0]
+            else:
+                creep = self.contact_creeps[i] if self.contact_creeps else self.creep
+                f_ss, beta = point.force[i], point.beta[i]
+            alpha = 0.0 if space.load_slope is None else float(space.load_slope[k])
+            out.append((i, creep, float(f_ss), float(beta), alpha))
+        return out
+
+    def _extended_rhs(self, excitation: Excitation, *, jacobian: bool = False):
+        """:meth:`rhs` (or its Jacobian) of an extended rig: ``A z + P u(z, t)`` with each
+        channel's ``u = F(nu, N) - F_ss - beta (nu - nu_ss) - alpha (N - N_ss)`` from the exact
+        creep function, and the shaker's own input column with vertical bending."""
+        rig, point, space = self.rig, self.point, self.space
+        r, v = rig.radii, rig.speed
+        chans = self._channels()
+        cmap = space.creepage_map
+        n_ch = len(chans)
+        lmap = space.load_map
+
+        def evaluate(t: float, z: np.ndarray):
+            shaker = float(excitation.force(t))
+            u = np.zeros(space.p.shape[1])
+            du = np.zeros((space.p.shape[1], z.size))
+            for k, (i, creep, f_ss, beta, alpha) in enumerate(chans):
+                dnu = r[i] * float(cmap[k] @ z) / v
+                d_load = rig.shaker_gain[i] * shaker
+                if lmap is not None:
+                    d_load += float(lmap[k] @ z)
+                f, slope, load_slope = (
+                    float(np.asarray(a))
+                    for a in creep(point.creepage[i] + dnu, rig.loads[i] + d_load)
+                )
+                lin_load = alpha * (d_load - rig.shaker_gain[i] * shaker)
+                u[k] = f - f_ss - beta * dnu - lin_load
+                du[k] = (slope - beta) * r[i] / v * cmap[k]
+                if lmap is not None:
+                    du[k] += (load_slope - alpha) * lmap[k]
+            if space.shaker_column:
+                u[n_ch] = shaker
+            return u, du
+
+        if jacobian:
+            return lambda t, z: space.a + space.p @ evaluate(t, z)[1]
+        return lambda t, z: space.a @ z + space.p @ evaluate(t, z)[0]
 
     def radau_reference(self, excitation: Excitation, t_eval: np.ndarray) -> np.ndarray:
         """Reference solution by ``scipy.integrate.solve_ivp`` (Radau, rtol 1e-7, atol 1e-12,
