@@ -7,7 +7,7 @@ time the code); then, on a 0.2 s window, the same loop as plain Python and scipy
 (Radau, rtol 1e-7, analytic Jacobian) for comparison; last, the peak resident memory of the
 whole command ``dvatool simulate CONFIG --format json`` against the floor of the libraries it
 imports, for the config as given and for its torsion-only variant (without [rig.suspension],
-[rig.roller], [rig.spin]).
+[rig.roller], [rig.spin], [rig.bending]).
 
     python benchmarks/bench_simulate.py [configs/ltn_inrets_rig.toml]
 """
@@ -60,7 +60,8 @@ def main(path: str, *, sweeps: bool = True) -> None:
         print(f"  C kernel / numba kernel: x{sweep_wall['numba'] / sweep_wall['c']:.2f} faster")
 
     if setup.extension is not None:
-        return  # the Radau window needs the torsion-only rig (radau_window)
+        return  # the Radau window on the torsion-only rig (radau_window): on the extended
+        # rig the reference evaluates the creep law in Python per channel (minutes; tested)
     ex = Dwell(40.0, 234.49, 0.2)
     sim = simulation(setup, with_absorbers=True)
     print("0.2 s window at 234.49 Hz, absorber on (each includes ~70 ms of set-up: matrix")
@@ -89,14 +90,15 @@ def main(path: str, *, sweeps: bool = True) -> None:
 
 
 def radau_window(path: str) -> None:
-    """The 0.2 s window's Radau comparison, on the torsion-only rig (the Radau reference has
-    no lateral/yaw/roller/spin terms)."""
+    """The 0.2 s window's Radau comparison, on the torsion-only rig (its vectorised
+    right-hand side: seconds, not the extended rig's minutes)."""
     main_torsion_only = _torsion_only(path)
     main(main_torsion_only, sweeps=False)
 
 
 def _torsion_only(path: str) -> str:
-    """The config without [rig.suspension], [rig.roller], [rig.spin], in a temporary file."""
+    """The config without [rig.suspension], [rig.roller], [rig.spin], [rig.bending], in a
+    temporary file."""
     import tempfile
 
     import tomli_w

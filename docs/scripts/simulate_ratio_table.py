@@ -36,6 +36,30 @@ MULTIBODY = ("suspension", "roller", "spin", "bending")
 ROLLER = {"inertia": 10.0, "radius": 0.3, "drive_stiffness": 1.0e5}  # assumption (docs)
 
 
+def wide_band(raw: dict, lo: float = 100.0, hi: float = 400.0) -> tuple[float, float]:
+    """Where the linear model's response of the measured wheel (without absorber) peaks over
+    ``lo``-``hi`` Hz, and the ratio of its maxima there without/with the absorber. [Hz], [-]"""
+    setup = rig_setup(parse_config(raw), str(RIG))
+    freq = np.linspace(lo, hi, 3001)
+    omega = 2.0 * np.pi * freq
+    peaks = []
+    for with_abs in (False, True):
+        sim = simulation(setup, with_absorbers=with_abs)
+        if sim.rig.extended:
+            v = np.abs(linear_rig_response(sim.rig, sim.point, omega)[:, setup.measurement])
+        else:
+            from dvatool.simulate.model import linear_velocity_response
+
+            absorbers = setup.absorbers if with_abs else []
+            v = np.abs(
+                linear_velocity_response(
+                    setup.model, absorbers, setup.contacts, sim.point, omega, speed=setup.speed
+                )[:, setup.measurement]
+            )
+        peaks.append(v)
+    return float(freq[np.argmax(peaks[0])]), float(peaks[0].max() / peaks[1].max())
+
+
 def row(raw: dict) -> tuple[float, ...]:
     setup = rig_setup(parse_config(raw), str(RIG))
     band = peak_band(setup.excitation, first_torsion_frequency(setup.model))
@@ -260,16 +284,22 @@ def main() -> None:
     which = multibody_variants if "--multibody" in sys.argv else variants
     if "--bending" in sys.argv:
         which = bending_variants
+    wide = which is bending_variants
+    extra = " peak 100–400 Hz at [Hz] | ratio 100–400 Hz |" if wide else ""
     print(
         "| variant | Δ [-] | β/\\|F_x\\| [-] | ζ_c [-] | ζ₁ [-] | f₁ [Hz] | linear peak at [Hz] "
-        "| linear ratio | cap |"
+        "| linear ratio | cap |" + extra
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|" + ("---|---|" if wide else ""))
     for label, raw in which():
         delta, b_f, zeta, zeta1, f1, f_pk, ratio, cap = row(raw)
+        more = ""
+        if wide:
+            f_wide, r_wide = wide_band(raw)
+            more = f" {f_wide:.1f} | {r_wide:.3f} |"
         print(
             f"| {label} | {delta:.4f} | {b_f:.3g} | {zeta:.3f} | {zeta1:.3f} | {f1:.1f} "
-            f"| {f_pk:.1f} | {ratio:.3f} | {cap:.3f} |"
+            f"| {f_pk:.1f} | {ratio:.3f} | {cap:.3f} |" + more
         )
 
 

@@ -45,6 +45,8 @@ class Suspension:
     lateral_damping: float  # per axle box [N s/m]
     lateral: bool = True
     yaw: bool = True
+    vertical_stiffness: float = 0.0  # per axle box, on [rig.bending]'s vertical modes [N/m]
+    vertical_damping: float = 0.0  # per axle box [N s/m]
 
 
 @dataclass(frozen=True)
@@ -66,7 +68,8 @@ class Bending:
     bending modes; w_z upwards, y towards contact 0): each coordinate's upward deflection at
     the contacts ``w`` and the wheels' roll ``theta_x = dw_z/dy`` (the contact point, r below
     the axle, moves sideways by ``r theta_x``), its deflection at the shaker's axle box
-    ``w_shaker``. The contacts are linearised Hertz springs ``k_N = 3 N / (2 delta)``
+    ``w_box`` (the box on each contact's side; the shaker on contact ``shaker``'s, where
+    [rig.suspension]'s vertical springs and dampers act too). The contacts are linearised Hertz springs ``k_N = 3 N / (2 delta)``
     (Johnson, *Contact Mechanics*, 1985, Eq. 4.23): ``dN_i = -k_N,i w_i``.
 
     Lateral plane (horizontal bending, coordinates ``lateral_names``): each mode's fore-aft
@@ -82,7 +85,8 @@ class Bending:
     vertical_stiffness: np.ndarray = field(default_factory=lambda: np.zeros(0))  # modal [N/m]
     w: np.ndarray = field(default_factory=lambda: np.zeros((2, 0)))  # (n_c, n_v) [-]
     theta_x: np.ndarray = field(default_factory=lambda: np.zeros((2, 0)))  # (n_c, n_v) [1/m]
-    w_shaker: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (n_v,) [-]
+    w_box: np.ndarray = field(default_factory=lambda: np.zeros((2, 0)))  # (2, n_v) [-]
+    shaker: int = 1  # the contact on whose side the shaker's axle box is
     normal_stiffness: np.ndarray = field(default_factory=lambda: np.zeros(2))  # k_N [N/m]
     lateral_names: tuple[str, ...] = ()
     lateral_mass: np.ndarray = field(default_factory=lambda: np.zeros(0))  # [kg]
@@ -115,14 +119,15 @@ def rigid_vertical_modes(
 ) -> dict:
     """The wheelset's rigid bounce (w = 1) and roll (w = y, theta_x = 1) at contacts
     ``y_i = s_i b0`` and at the shaker's axle box ``y = s_shaker arm``: names, modal masses
-    [kg, kg m^2], ``w`` (n_c, 2), ``theta_x`` (n_c, 2) [1/m] and ``w_shaker`` (2,)."""
+    [kg, kg m^2], ``w`` (n_c, 2), ``theta_x`` (n_c, 2) [1/m] and ``w_box`` (2, 2) at the
+    axle boxes ``y = s_b arm`` (the shaker's on contact ``shaker``'s side)."""
     y = SIDES * half_gauge
     return {
         "names": ("bounce", "roll"),
         "mass": np.array([mass, roll_inertia]),
         "w": np.column_stack([np.ones(2), y]),
         "theta_x": np.column_stack([np.zeros(2), np.ones(2)]),
-        "w_shaker": np.array([1.0, SIDES[shaker] * shaker_arm]),
+        "w_box": np.column_stack([np.ones(2), SIDES * shaker_arm]),
     }
 
 
@@ -218,6 +223,14 @@ def extra_matrices(ext: Extension) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
                 extra[j, j] = 0.0
             out[1] = out[1] + s.longitudinal_damping * extra
             out[2] = out[2] + s.longitudinal_stiffness * extra
+        if s is not None and bend.vertical and (s.vertical_stiffness or s.vertical_damping):
+            # the axle boxes' vertical springs and dampers on the vertical coordinates
+            names = ext.dof_names()
+            first = names.index(bend.vertical_names[0])
+            g = np.zeros((2, len(names)))
+            g[:, first : first + len(bend.vertical_names)] = bend.w_box
+            out[1] = out[1] + s.vertical_damping * (g.T @ g)
+            out[2] = out[2] + s.vertical_stiffness * (g.T @ g)
     return out[0], out[1], out[2]
 
 
@@ -288,7 +301,7 @@ def creep_maps(rig, point) -> CreepMaps:
             load_map = np.zeros((nc, n))
             load_map[:, vert] = -bend.normal_stiffness[:, None] * bend.w
             shaker = np.zeros(n)
-            shaker[vert] = -bend.w_shaker  # the shaker pushes the axle box down
+            shaker[vert] = -bend.w_box[bend.shaker]  # the shaker pushes its axle box down
             side = r[:, None] * bend.theta_x
             gy_v[:, vert] = -side / v
             qy[vert, :] = side.T

@@ -217,7 +217,6 @@ def rig_bending(rig: Any, nominal_radius: float, contacts: list[Contact], shaker
         zeta = np.array([m.damping_ratio for m in modes])
         labels = tuple(f"bend_{plane[0]}{i + 1}" for i in range(len(modes)))
         if plane == "vertical" and modes:
-            sh = box[shaker]
             arm = b.shaker_arm if b.shaker_arm is not None else float(rig.half_gauge)
             rigid = rigid_vertical_modes(
                 b.wheelset_mass, b.roll_inertia, float(rig.half_gauge), arm, shaker
@@ -249,7 +248,8 @@ def rig_bending(rig: Any, nominal_radius: float, contacts: list[Contact], shaker
                 vertical_stiffness=np.concatenate([np.zeros(2), mass * omega**2]),
                 w=np.hstack([rigid["w"], shape]),
                 theta_x=np.hstack([rigid["theta_x"], rot]),
-                w_shaker=np.concatenate([rigid["w_shaker"], sh]),
+                w_box=np.hstack([rigid["w_box"], box]),
+                shaker=shaker,
                 normal_stiffness=k_n,
             )
         elif plane == "lateral" and modes:
@@ -295,6 +295,8 @@ def rig_extension(
             lateral_damping=s.lateral_damping,
             lateral=s.lateral,
             yaw=s.yaw,
+            vertical_stiffness=s.vertical_stiffness,
+            vertical_damping=s.vertical_damping,
         )
     roller = None
     if rig.roller is not None:

@@ -93,6 +93,10 @@ class RigSuspensionSpec(Section):
     lateral_damping: Annotated[NonNegative, _assumed(LINEAR_DAMPING)] = 0.0  # per axle box
     lateral: Boolean = True  # the lateral DOF on
     yaw: Boolean = True  # the yaw DOF on
+    # N/m and N s/m per axle box: the primary suspension's vertical springs and dampers, on
+    # [rig.bending]'s vertical coordinates (unused without vertical bending modes)
+    vertical_stiffness: Annotated[NonNegative, _assumed(LINEAR_STIFFNESS)] = 0.0
+    vertical_damping: Annotated[NonNegative, _assumed(LINEAR_DAMPING)] = 0.0
 
 
 class RigRollerSpec(Section):
