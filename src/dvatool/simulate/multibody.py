@@ -67,10 +67,11 @@ class Bending:
     Vertical plane (coordinates ``vertical_names``: the rigid bounce and roll, then the
     bending modes; w_z upwards, y towards contact 0): each coordinate's upward deflection at
     the contacts ``w`` and the wheels' roll ``theta_x = dw_z/dy`` (the contact point, r below
-    the axle, moves sideways by ``r theta_x``), its deflection at the shaker's axle box
-    ``w_box`` (the box on each contact's side; the shaker on contact ``shaker``'s, where
-    [rig.suspension]'s vertical springs and dampers act too). The contacts are linearised Hertz springs ``k_N = 3 N / (2 delta)``
-    (Johnson, *Contact Mechanics*, 1985, Eq. 4.23): ``dN_i = -k_N,i w_i``.
+    the axle, moves sideways by ``r theta_x``), its deflection at the axle boxes ``w_box``
+    (the box on each contact's side, where [rig.suspension]'s vertical springs and dampers
+    act; the shaker pushes the one on contact ``shaker``'s side). The contacts are linearised
+    Hertz springs ``k_N = 3 N / (2 delta)`` (Johnson, *Contact Mechanics*, 1985, §4.2, from
+    ``delta = C_H N^(2/3)``): ``dN_i = -k_N,i w_i``.
 
     Lateral plane (horizontal bending, coordinates ``lateral_names``): each mode's fore-aft
     deflection of the contacts ``u`` (in the sense that the wheelset's yaw psi gives
