@@ -127,3 +127,20 @@ def test_kernels_agree_on_the_bending_rig():
     err = (np.abs(c.state - py.state).max(axis=0) / np.where(scale > 0, scale, 1.0)).max()
     assert err < 1e-13, f"C vs plain Python on the bending rig: {err:.2e}"
     np.testing.assert_allclose(c.normal_force, py.normal_force, rtol=1e-13)
+
+
+@pytest.mark.parametrize("drop", [("suspension", "roller", "spin", "bending"), ()])
+def test_a_run_without_its_state_keeps_the_same_contact_histories(drop):
+    """``keep_state=False`` stores only the contact projections of the state (memory): the
+    same wheel velocities, creepages, creep and normal forces (torsion-only and bending rig)."""
+    raw = _raw()
+    for key in drop:
+        raw["rig"].pop(key, None)
+    sim = simulation(_setup(raw), with_absorbers=True)
+    ex = Dwell(40.0, 234.49, 0.02)
+    full, lean = sim.run(ex, output_stride=2), sim.run(ex, output_stride=2, keep_state=False)
+    assert lean.state is None
+    for key in ("wheel_velocity", "creepage", "creep_force", "normal_force"):
+        x, y = getattr(lean, key), getattr(full, key)
+        scale = np.abs(y - y.mean(axis=0)).max()
+        assert np.abs(x - y).max() <= 1e-13 * scale, key

@@ -199,6 +199,15 @@ def test_every_kernel_gives_the_command_the_same_figures(tmp_path, monkeypatch, 
             "rig.spin.contact_angle: must be < 1 rad",
         ),
         ("roller_radius = 0.3 ", "poisson_ratio = 0.7\nroller_radius = 0.3 ", "poisson_ratio"),
+        (
+            "shape = { wheel_left = 0.15756,",
+            "shape = { wheel_lft = 0.15756,",
+            "rig.bending.modes[0].shape.wheel_lft: not a contact station (did you mean "
+            "'wheel_left'?)",
+        ),
+        ("roll_inertia = 0.632508", "", "rig.bending.roll_inertia: missing"),
+        ("frequency = 548.803", "frequency = -548.803", "rig.bending.modes[1].frequency"),
+        ('plane = "lateral"', 'plane = "horizontal"', "rig.bending.modes[2].plane"),
     ],
 )
 def test_bad_multibody_input_exits_2(tmp_path, old, new, needle):

@@ -292,7 +292,12 @@ class Simulation:
         )
         z = np.zeros(nz) if initial_state is None else np.array(initial_state, dtype=float)
         n_out = n_steps // output_stride + 1
-        out = np.empty((n_out, nz))
+        # keep_state=False: store only the contact projections of the state (what the history
+        # needs), not the state (24 values per sample on the bending rig)
+        project, hist_space = None, space
+        if not keep_state and rig.relaxation_length == 0.0:
+            project, hist_space = _projection(space, len(rig.contacts))
+        out = np.empty((n_out, nz if project is None else project.shape[0]))
         chunk = max(chunk_steps // output_stride, 1) * output_stride
         row = 0
         k = 0
@@ -303,6 +308,8 @@ class Simulation:
             z = run_steps(
                 z, shaker_at(k, k + m + 1), output_stride, buf, phi, p1, p2, params, kernel=kernel
             )
+            if project is not None:
+                buf = buf @ project.T
             if row == 0:
                 out[0] = buf[0]
             out[row + 1 : row + 1 + m // output_stride] = buf[1:]
@@ -312,7 +319,9 @@ class Simulation:
                 progress(k / n_steps)
         del params, force_tab, slope_tab  # the tables are not needed for the history
         steps = np.arange(0, n_steps + 1, output_stride)
-        hist = self._history(steps * h, out, shaker_at(0, n_steps + 1, output_stride), n_steps)
+        hist = self._history(
+            steps * h, out, shaker_at(0, n_steps + 1, output_stride), n_steps, hist_space
+        )
         if space.load_map is not None:  # the loads stayed inside the tables' range?
             n_c = len(rig.contacts)
             lo_n = np.array([t.load0 for t in table[:n_c]])
@@ -339,7 +348,8 @@ class Simulation:
             f_lo = f_hi = float(excitation.frequency)
         else:
             f_lo, f_hi = 0.0, 0.05 / self.time_step  # 20 steps per period
-        omega = 2.0 * np.pi * np.linspace(0.5 * f_lo, 1.5 * f_hi, 400)
+        # from 1 Hz at least: at 0 the free rotation makes the dynamic stiffness singular
+        omega = 2.0 * np.pi * np.linspace(max(0.5 * f_lo, 1.0), 1.5 * f_hi, 400)
         gain = np.abs(linear_load_response(rig, self.point, omega)).max(axis=0)
         span = 3.0 * np.maximum(gain, 1.0) * float(np.max(np.abs(extremes)))
         return np.vstack([rig.loads - span, rig.loads + span])
@@ -410,8 +420,18 @@ class Simulation:
             self.table_cache[key] = result
         return result
 
-    def _history(self, t: np.ndarray, z: np.ndarray, shaker: np.ndarray, steps: int) -> TimeHistory:
-        rig, point, space = self.rig, self.point, self.space
+    def _history(
+        self,
+        t: np.ndarray,
+        z: np.ndarray,
+        shaker: np.ndarray,
+        steps: int,
+        space: StateSpace | None = None,
+    ) -> TimeHistory:
+        """The record from the stored states ``z`` (or their projections, with the ``space``
+        of :func:`_projection`)."""
+        rig, point = self.rig, self.point
+        space = self.space if space is None else space
         vel = z @ space.velocity_map.T
         n_c = len(rig.contacts)
         if space.creepage_map is None:
@@ -566,6 +586,25 @@ class Simulation:
         if not ref.success:
             raise FloatingPointError(f"Radau reference failed: {ref.message}")
         return ref.y
+
+
+def _projection(space: StateSpace, n_c: int) -> tuple[np.ndarray, StateSpace]:
+    """The rows of the maps a history needs (velocity, creepage, lateral creepage and load of
+    each contact) stacked into one projection P, and a state space whose maps read the
+    projected state ``P z`` (selector rows of 1 and 0: the same values)."""
+    maps = [space.velocity_map]
+    for m in (space.creepage_map, space.lateral_creepage_map, space.load_map):
+        if m is not None:
+            maps.append(m[:n_c])
+    project = np.vstack(maps)
+    eye = np.eye(project.shape[0])
+    blocks = iter(range(0, project.shape[0], n_c))
+    pick = {}
+    pick["velocity_map"] = eye[next(blocks) :][:n_c]
+    for name in ("creepage_map", "lateral_creepage_map", "load_map"):
+        if getattr(space, name) is not None:
+            pick[name] = eye[next(blocks) :][:n_c]
+    return project, replace(space, **pick)
 
 
 def prepare(

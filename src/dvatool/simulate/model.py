@@ -752,16 +752,27 @@ def linear_rig_response(rig: RigModel, point: OperatingPoint, omega: np.ndarray)
     maps = creep_maps(rig, point)
     c_eff, k_eff, f_n = linear_matrices(rig, point, maps)
     omega = np.asarray(omega, dtype=float)
-    jw = 1j * omega
-    dyn = (
-        -(omega**2)[:, None, None] * rig.mass[None] + jw[:, None, None] * c_eff[None] + k_eff[None]
-    )
     force = f_n @ rig.shaker_gain
     if maps.shaker_vector is not None:  # vertical bending: the shaker pushes its axle box
         force = force + maps.shaker_vector
-    rhs = np.broadcast_to(force, (omega.size, rig.n_dof))
-    x = np.linalg.solve(dyn, rhs[..., None])[..., 0]
-    return jw[:, None] * (x @ rig.contact_map.T)
+    x = _solve_by_block(rig.mass, c_eff, k_eff, force, omega)
+    return (1j * omega)[:, None] * (x @ rig.contact_map.T)
+
+
+def _solve_by_block(mass, damping, stiffness, force, omega, block: int = 256) -> np.ndarray:
+    """x(omega) of ``(-omega^2 M + j omega C + K) x = f``, ``block`` frequencies at a time (the
+    stacked matrices of a 4001-point sweep of the bending rig would hold ~20 MB). [SI]"""
+    out = np.empty((omega.size, mass.shape[0]), dtype=complex)
+    for a in range(0, omega.size, block):
+        w = omega[a : a + block]
+        dyn = (
+            -(w**2)[:, None, None] * mass[None]
+            + (1j * w)[:, None, None] * damping[None]
+            + stiffness[None]
+        )
+        rhs = np.broadcast_to(force, (w.size, mass.shape[0]))
+        out[a : a + block] = np.linalg.solve(dyn, rhs[..., None])[..., 0]
+    return out
 
 
 def linear_load_response(rig: RigModel, point: OperatingPoint, omega: np.ndarray) -> np.ndarray:
@@ -774,13 +785,8 @@ def linear_load_response(rig: RigModel, point: OperatingPoint, omega: np.ndarray
     omega = np.asarray(omega, dtype=float)
     if maps.load_map is None:
         return np.broadcast_to(rig.shaker_gain.astype(complex), (omega.size, len(rig.contacts)))
-    c_eff, k_eff, f_n = linear_matrices(rig, point, maps)
-    jw = 1j * omega
-    dyn = (
-        -(omega**2)[:, None, None] * rig.mass[None] + jw[:, None, None] * c_eff[None] + k_eff[None]
-    )
-    rhs = np.broadcast_to(maps.shaker_vector, (omega.size, rig.n_dof))
-    x = np.linalg.solve(dyn, rhs[..., None])[..., 0]
+    c_eff, k_eff, _ = linear_matrices(rig, point, maps)
+    x = _solve_by_block(rig.mass, c_eff, k_eff, maps.shaker_vector, omega)
     return x @ maps.load_map.T
 
 
