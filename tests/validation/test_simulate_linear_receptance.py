@@ -112,7 +112,8 @@ def test_dwell_with_combined_creep_and_load_transfer_matches_linear(with_absorbe
     [(False, 190.0), (True, 190.0), (False, 234.49), (True, 234.49)],
 )
 def test_dwell_with_lateral_yaw_and_spin_matches_the_rigs_linear_model(with_absorbers, frequency):
-    """The shipped rig with [rig.suspension] and [rig.spin] (lateral and yaw DOFs, spin) at
+    """The shipped rig with [rig.suspension], [rig.spin] and [rig.bending] (lateral and yaw
+    DOFs, spin, the bending modes on the contacts' Hertz springs with state-dependent loads) at
     0.5 N: the dwell's steady state vs the rig's own linearised matrices
     (simulate.model.linear_rig_response), near the coupled first torsion (190 Hz) and at the
     free torsion frequency."""
@@ -122,6 +123,7 @@ def test_dwell_with_lateral_yaw_and_spin_matches_the_rigs_linear_model(with_abso
     setup = rig_setup(load_config(RIG), str(RIG))
     sim = simulation(setup, with_absorbers=with_absorbers)
     assert {"lateral", "yaw"} <= set(sim.rig.dof_names) and sim.point.spin is not None
+    assert {"bounce", "roll", "bend_v1", "bend_l1"} <= set(sim.rig.dof_names)
     amplitude = 0.5
     hist = sim.run(Dwell(amplitude, frequency, 0.6), output_stride=2)
     tail = hist.time > 0.45
