@@ -144,3 +144,38 @@ def test_a_run_without_its_state_keeps_the_same_contact_histories(drop):
         x, y = getattr(lean, key), getattr(full, key)
         scale = np.abs(y - y.mean(axis=0)).max()
         assert np.abs(x - y).max() <= 1e-13 * scale, key
+
+
+def test_undamped_bending_rig_keeps_its_energy():
+    """Creep, modal and suspension damping off: the bending rig's kinetic + strain energy
+    (contacts' Hertz springs and the axle boxes' springs included) is constant over 0.2 s of
+    free vibration from a deflected first vertical mode."""
+    from dvatool.simulate.integrate import prepare
+    from dvatool.simulate.model import assemble_rig, mechanical_energy, no_creep
+
+    raw = _raw()
+    sus = raw["rig"]["suspension"]
+    for key in ("longitudinal_damping", "lateral_damping", "vertical_damping"):
+        sus[key] = 0.0
+    sus["lateral"] = False  # frictionless contacts carry no lateral force: no F_y channel
+    for m in raw["rig"]["bending"]["modes"]:
+        m["damping_ratio"] = 0.0
+    setup = _setup(raw)
+    rig = assemble_rig(
+        setup.model,
+        [replace(a, damping=0.0, loss_factor=0.0) for a in setup.absorbers],
+        setup.contacts,
+        speed=setup.speed,
+        modal_damping=False,
+        extension=setup.extension,
+    )
+    assert np.allclose(rig.stiffness, rig.stiffness.T) and not np.any(rig.damping)
+    sim = prepare(rig, no_creep)
+    z0 = np.zeros(sim.space.a.shape[0])
+    z0[rig.dof_names.index("bend_v1")] = 1e-6  # m
+    z0[rig.n_dof + rig.dof_names.index("bend_l1")] = 1e-3  # m/s
+    hist = sim.run(Dwell(0.0, 100.0, 0.2), initial_state=z0, output_stride=10)
+    energy = mechanical_energy(rig, hist.state)
+    assert energy[0] > 0.0
+    np.testing.assert_allclose(energy, energy[0], rtol=1e-9)
+    assert np.ptp(hist.normal_force[:, 0]) > 1.0  # the contacts' loads do vibrate

@@ -264,8 +264,10 @@ class Simulation:
         else:  # F_x of each contact, then F_y (lateral DOF): steady values and d/dnu_x
             ch = np.array([c for c, _ in space.channels])
             lateral = np.array([f == 1 for _, f in space.channels])
-            force_ss = np.where(lateral, point.lateral_force[ch], point.force[ch])
-            beta = np.where(lateral, point.creep_jacobian[ch, 1, 0], point.beta[ch])
+            force_ss, beta = point.force[ch], point.beta[ch]
+            if lateral.any():  # (combined creep: the lateral force and its slope exist)
+                force_ss = np.where(lateral, point.lateral_force[ch], force_ss)
+                beta = np.where(lateral, point.creep_jacobian[ch, 1, 0], beta)
         params = KernelParams(
             velocity_map=np.ascontiguousarray(space.kernel_map),
             creepage=np.ascontiguousarray(point.creepage[ch]),
