@@ -26,10 +26,12 @@ from dvatool.units import (
     MODULUS,
     NOT_REVIEWED,
     RATIO,
+    SHAPE,
     SPEED,
     TIME,
     TORSIONAL_DAMPING,
     TORSIONAL_STIFFNESS,
+    Dimension,
     Quantity,
 )
 
@@ -129,6 +131,15 @@ class RigSpinSpec(Section):
     ] = 0.25
 
 
+# a bending mode's deflection per unit modal coordinate is dimensionless (its modal mass then
+# scales as a mass), its rotation per unit coordinate is per metre
+_MODE_SHAPE = Quantity(SHAPE, unchecked="a mode-shape amplitude: its normalisation is free")
+_MODE_ROTATION = Quantity(
+    Dimension("mode-shape rotation", "1/m", length=-1),
+    unchecked="a mode-shape slope: its normalisation is free",
+)
+
+
 class RigBendingModeSpec(Section):
     """One ``[[rig.bending.modes]]`` entry: a free-free bending mode of the wheelset, its shape
     at the contacts in the rig's frame (docs/simulate.md "Bending modes at the contacts")."""
@@ -141,15 +152,15 @@ class RigBendingModeSpec(Section):
     modal_mass: Annotated[Positive, _assumed(MASS)]  # kg, for the shapes below
     # per contact station: vertical plane, the upward deflection w_z; lateral plane, the
     # fore-aft deflection u (in the sense the wheelset's yaw moves contact 0) [-]
-    shape: dict[str, Number]
+    shape: Annotated[dict[str, Number], _MODE_SHAPE]
     # per contact station: vertical plane, the wheel's roll dw_z/dy about the longitudinal
     # axis (y towards contact 0); lateral plane, its rotation about the vertical axis in the
     # sense of the wheelset's yaw [1/m]
-    rotation: dict[str, Number] = {}
+    rotation: Annotated[dict[str, Number], _MODE_ROTATION] = {}
     # per contact station: the deflection (as ``shape``) at the axle box on that side: the
     # shaker's point (vertical) or where [rig.suspension]'s longitudinal springs act
     # (lateral); default: ``shape`` (the box above its contact) [-]
-    axle_box_shape: dict[str, Number] = {}
+    axle_box_shape: Annotated[dict[str, Number], _MODE_SHAPE] = {}
 
 
 class RigBendingSpec(Section):
