@@ -151,6 +151,9 @@ class KernelParams(NamedTuple):
     force_ss: np.ndarray
     beta: np.ndarray
     input_scale: np.ndarray
+    load_map: np.ndarray  # (n_c, n_z): dN = load_map @ z (vertical bending; else zeros)
+    load_slope: np.ndarray  # (n_c,) dF/dN linearised with it [-]
+    has_load_map: bool
 
 
 # --------------------------------------------------------------------------------------------
@@ -251,6 +254,8 @@ class Simulation:
         nz = space.a.shape[0]
         extremes = np.array(lo_hi)  # the load range of the tables
         loads = rig.loads[None, :] + rig.shaker_gain[None, :] * extremes[:, None]
+        if space.load_map is not None:  # vertical bending: the loads follow the state
+            loads = np.vstack([loads, self._bending_load_range(excitation, extremes)])
         table, force_tab, slope_tab = self._table(point, loads, nu_points=self.table_points)
         phi, p1, p2 = etd_matrices(space.a, space.p, h)
         if space.channels is None:
@@ -259,8 +264,10 @@ class Simulation:
         else:  # F_x of each contact, then F_y (lateral DOF): steady values and d/dnu_x
             ch = np.array([c for c, _ in space.channels])
             lateral = np.array([f == 1 for _, f in space.channels])
-            force_ss = np.where(lateral, point.lateral_force[ch], point.force[ch])
-            beta = np.where(lateral, point.creep_jacobian[ch, 1, 0], point.beta[ch])
+            force_ss, beta = point.force[ch], point.beta[ch]
+            if lateral.any():  # (combined creep: the lateral force and its slope exist)
+                force_ss = np.where(lateral, point.lateral_force[ch], force_ss)
+                beta = np.where(lateral, point.creep_jacobian[ch, 1, 0], beta)
         params = KernelParams(
             velocity_map=np.ascontiguousarray(space.kernel_map),
             creepage=np.ascontiguousarray(point.creepage[ch]),
@@ -277,10 +284,22 @@ class Simulation:
             force_ss=np.ascontiguousarray(force_ss),
             beta=np.ascontiguousarray(beta),
             input_scale=space.input_scale,
+            load_map=np.ascontiguousarray(
+                np.zeros((ch.size, nz)) if space.load_map is None else space.load_map
+            ),
+            load_slope=np.ascontiguousarray(
+                np.zeros(ch.size) if space.load_slope is None else space.load_slope
+            ),
+            has_load_map=space.load_map is not None,
         )
         z = np.zeros(nz) if initial_state is None else np.array(initial_state, dtype=float)
         n_out = n_steps // output_stride + 1
-        out = np.empty((n_out, nz))
+        # keep_state=False: store only the contact projections of the state (what the history
+        # needs), not the state (24 values per sample on the bending rig)
+        project, hist_space = None, space
+        if not keep_state and rig.relaxation_length == 0.0:
+            project, hist_space = _projection(space, len(rig.contacts))
+        out = np.empty((n_out, nz if project is None else project.shape[0]))
         chunk = max(chunk_steps // output_stride, 1) * output_stride
         row = 0
         k = 0
@@ -291,6 +310,8 @@ class Simulation:
             z = run_steps(
                 z, shaker_at(k, k + m + 1), output_stride, buf, phi, p1, p2, params, kernel=kernel
             )
+            if project is not None:
+                buf = buf @ project.T
             if row == 0:
                 out[0] = buf[0]
             out[row + 1 : row + 1 + m // output_stride] = buf[1:]
@@ -298,12 +319,42 @@ class Simulation:
             k += m
             if progress is not None:
                 progress(k / n_steps)
-        del params, table, force_tab, slope_tab  # the tables are not needed for the history
+        del params, force_tab, slope_tab  # the tables are not needed for the history
         steps = np.arange(0, n_steps + 1, output_stride)
-        hist = self._history(steps * h, out, shaker_at(0, n_steps + 1, output_stride), n_steps)
+        hist = self._history(
+            steps * h, out, shaker_at(0, n_steps + 1, output_stride), n_steps, hist_space
+        )
+        if space.load_map is not None:  # the loads stayed inside the tables' range?
+            n_c = len(rig.contacts)
+            lo_n = np.array([t.load0 for t in table[:n_c]])
+            hi_n = lo_n + np.array([t.dload * (t.force.shape[0] - 1) for t in table[:n_c]])
+            inside = np.all((hist.normal_force >= lo_n) & (hist.normal_force <= hi_n))
+            hist = replace(hist, out_of_table=hist.out_of_table or not bool(inside))
+        del table
         if not keep_state:
             hist = replace(hist, state=None)
         return hist
+
+    def _bending_load_range(self, excitation: Excitation, extremes: np.ndarray) -> np.ndarray:
+        """The normal loads the tables cover with vertical bending: each contact's static load
+        +- 3 times the linear model's largest |dN_i / dN| over the excitation's band (0 to
+        twice its top frequency for a series; at least 1) times the largest |shaker force|.
+        [N], shape (2, n_c)"""
+        from dvatool.simulate.model import SineSweep, linear_load_response
+
+        rig = self.rig
+        if isinstance(excitation, SineSweep):
+            f_lo = min(excitation.start_hz, excitation.stop_hz)
+            f_hi = max(excitation.start_hz, excitation.stop_hz)
+        elif hasattr(excitation, "frequency"):
+            f_lo = f_hi = float(excitation.frequency)
+        else:
+            f_lo, f_hi = 0.0, 0.05 / self.time_step  # 20 steps per period
+        # from 1 Hz at least: at 0 the free rotation makes the dynamic stiffness singular
+        omega = 2.0 * np.pi * np.linspace(max(0.5 * f_lo, 1.0), 1.5 * f_hi, 400)
+        gain = np.abs(linear_load_response(rig, self.point, omega)).max(axis=0)
+        span = 3.0 * np.maximum(gain, 1.0) * float(np.max(np.abs(extremes)))
+        return np.vstack([rig.loads - span, rig.loads + span])
 
     @staticmethod
     def creepage_range(point: OperatingPoint) -> tuple[float, float]:
@@ -371,8 +422,18 @@ class Simulation:
             self.table_cache[key] = result
         return result
 
-    def _history(self, t: np.ndarray, z: np.ndarray, shaker: np.ndarray, steps: int) -> TimeHistory:
-        rig, point, space = self.rig, self.point, self.space
+    def _history(
+        self,
+        t: np.ndarray,
+        z: np.ndarray,
+        shaker: np.ndarray,
+        steps: int,
+        space: StateSpace | None = None,
+    ) -> TimeHistory:
+        """The record from the stored states ``z`` (or their projections, with the ``space``
+        of :func:`_projection`)."""
+        rig, point = self.rig, self.point
+        space = self.space if space is None else space
         vel = z @ space.velocity_map.T
         n_c = len(rig.contacts)
         if space.creepage_map is None:
@@ -381,6 +442,8 @@ class Simulation:
             eq = z @ space.creepage_map[:n_c].T
             nu = point.creepage[None, :] + rig.radii[None, :] * eq / rig.speed
         loads = rig.loads[None, :] + rig.shaker_gain[None, :] * shaker[:, None]
+        if space.load_map is not None:  # vertical bending: dN = load_map @ z
+            loads = loads + z @ space.load_map[:n_c].T
         if rig.relaxation_length > 0.0:
             force = point.force[None, :] + z[:, 2 * rig.n_dof :]
         else:
@@ -409,11 +472,12 @@ class Simulation:
         )
 
     def rhs(self, excitation: Excitation) -> Callable[[float, np.ndarray], np.ndarray]:
-        """Right-hand side of the same model with the exact creep law (for solve_ivp checks;
-        the torsion-only rig)."""
+        """Right-hand side of the same model with the exact creep law (for solve_ivp checks).
+        On an extended rig (lateral/yaw/roller/spin/bending) it is the state space's
+        ``A z + P u(z, t)`` with u from the exact creep functions instead of the tables."""
         rig, point = self.rig, self.point
         if rig.extended:
-            raise ValueError("the Radau reference covers the torsion-only rig")
+            return self._extended_rhs(excitation)
         n = rig.n_dof
         r, v = rig.radii, rig.speed
         minv = 1.0 / np.diag(rig.mass)
@@ -440,6 +504,8 @@ class Simulation:
         """Jacobian of :meth:`rhs` (the linear part with the local creep slope beta(nu))."""
         rig, point, space = self.rig, self.point, self.space
         r, v = rig.radii, rig.speed
+        if rig.extended:
+            return self._extended_rhs(excitation, jacobian=True)
 
         def jac(t: float, z: np.ndarray) -> np.ndarray:
             vel = space.velocity_map @ z
@@ -450,6 +516,59 @@ class Simulation:
             return space.a + space.p @ (du[:, None] * space.velocity_map)
 
         return jac
+
+    def _channels(self):
+        """Per kernel channel of an extended rig: contact, its exact creep function (F, dF/dnu,
+        dF/dN), steady force and slopes (as :meth:`run` gives the kernel)."""
+        point, space = self.point, self.space
+        out = []
+        for k, (i, which) in enumerate(space.channels):
+            if which == 1:
+                creep = self.lateral_creeps[i]
+                f_ss, beta = point.lateral_force[i], point.creep_jacobian[i, 1, 0]
+            else:
+                creep = self.contact_creeps[i] if self.contact_creeps else self.creep
+                f_ss, beta = point.force[i], point.beta[i]
+            alpha = 0.0 if space.load_slope is None else float(space.load_slope[k])
+            out.append((i, creep, float(f_ss), float(beta), alpha))
+        return out
+
+    def _extended_rhs(self, excitation: Excitation, *, jacobian: bool = False):
+        """:meth:`rhs` (or its Jacobian) of an extended rig: ``A z + P u(z, t)`` with each
+        channel's ``u = F(nu, N) - F_ss - beta (nu - nu_ss) - alpha (N - N_ss)`` from the exact
+        creep function, and the shaker's own input column with vertical bending."""
+        rig, point, space = self.rig, self.point, self.space
+        r, v = rig.radii, rig.speed
+        chans = self._channels()
+        cmap = space.creepage_map
+        n_ch = len(chans)
+        lmap = space.load_map
+
+        def evaluate(t: float, z: np.ndarray):
+            shaker = float(excitation.force(t))
+            u = np.zeros(space.p.shape[1])
+            du = np.zeros((space.p.shape[1], z.size))
+            for k, (i, creep, f_ss, beta, alpha) in enumerate(chans):
+                dnu = r[i] * float(cmap[k] @ z) / v
+                d_load = rig.shaker_gain[i] * shaker
+                if lmap is not None:
+                    d_load += float(lmap[k] @ z)
+                f, slope, load_slope = (
+                    float(np.asarray(a))
+                    for a in creep(point.creepage[i] + dnu, rig.loads[i] + d_load)
+                )
+                lin_load = alpha * (d_load - rig.shaker_gain[i] * shaker)
+                u[k] = f - f_ss - beta * dnu - lin_load
+                du[k] = (slope - beta) * r[i] / v * cmap[k]
+                if lmap is not None:
+                    du[k] += (load_slope - alpha) * lmap[k]
+            if space.shaker_column:
+                u[n_ch] = shaker
+            return u, du
+
+        if jacobian:
+            return lambda t, z: space.a + space.p @ evaluate(t, z)[1]
+        return lambda t, z: space.a @ z + space.p @ evaluate(t, z)[0]
 
     def radau_reference(self, excitation: Excitation, t_eval: np.ndarray) -> np.ndarray:
         """Reference solution by ``scipy.integrate.solve_ivp`` (Radau, rtol 1e-7, atol 1e-12,
@@ -469,6 +588,25 @@ class Simulation:
         if not ref.success:
             raise FloatingPointError(f"Radau reference failed: {ref.message}")
         return ref.y
+
+
+def _projection(space: StateSpace, n_c: int) -> tuple[np.ndarray, StateSpace]:
+    """The rows of the maps a history needs (velocity, creepage, lateral creepage and load of
+    each contact) stacked into one projection P, and a state space whose maps read the
+    projected state ``P z`` (selector rows of 1 and 0: the same values)."""
+    maps = [space.velocity_map]
+    for m in (space.creepage_map, space.lateral_creepage_map, space.load_map):
+        if m is not None:
+            maps.append(m[:n_c])
+    project = np.vstack(maps)
+    eye = np.eye(project.shape[0])
+    blocks = iter(range(0, project.shape[0], n_c))
+    pick = {}
+    pick["velocity_map"] = eye[next(blocks) :][:n_c]
+    for name in ("creepage_map", "lateral_creepage_map", "load_map"):
+        if getattr(space, name) is not None:
+            pick[name] = eye[next(blocks) :][:n_c]
+    return project, replace(space, **pick)
 
 
 def prepare(

@@ -26,10 +26,12 @@ from dvatool.units import (
     MODULUS,
     NOT_REVIEWED,
     RATIO,
+    SHAPE,
     SPEED,
     TIME,
     TORSIONAL_DAMPING,
     TORSIONAL_STIFFNESS,
+    Dimension,
     Quantity,
 )
 
@@ -93,6 +95,10 @@ class RigSuspensionSpec(Section):
     lateral_damping: Annotated[NonNegative, _assumed(LINEAR_DAMPING)] = 0.0  # per axle box
     lateral: Boolean = True  # the lateral DOF on
     yaw: Boolean = True  # the yaw DOF on
+    # N/m and N s/m per axle box: the primary suspension's vertical springs and dampers, on
+    # [rig.bending]'s vertical coordinates (unused without vertical bending modes)
+    vertical_stiffness: Annotated[NonNegative, _assumed(LINEAR_STIFFNESS)] = 0.0
+    vertical_damping: Annotated[NonNegative, _assumed(LINEAR_DAMPING)] = 0.0
 
 
 class RigRollerSpec(Section):
@@ -123,6 +129,59 @@ class RigSpinSpec(Section):
     poisson_ratio: Annotated[  # -, within Kalker's table (0 ... 0.5)
         Fraction, Quantity(RATIO, unchecked="rig_problems: Kalker's table, 0 ... 0.5")
     ] = 0.25
+
+
+# a bending mode's deflection per unit modal coordinate is dimensionless (its modal mass then
+# scales as a mass), its rotation per unit coordinate is per metre
+_MODE_SHAPE = Quantity(SHAPE, unchecked="a mode-shape amplitude: its normalisation is free")
+_MODE_ROTATION = Quantity(
+    Dimension("mode-shape rotation", "1/m", length=-1),
+    unchecked="a mode-shape slope: its normalisation is free",
+)
+
+
+class RigBendingModeSpec(Section):
+    """One ``[[rig.bending.modes]]`` entry: a free-free bending mode of the wheelset, its shape
+    at the contacts in the rig's frame (docs/simulate.md "Bending modes at the contacts")."""
+
+    plane: Literal["vertical", "lateral"]  # vertical: deflects z; lateral: deflects x (fore-aft)
+    frequency: Annotated[Positive, _assumed(FREQUENCY)]  # Hz, free-free natural frequency
+    damping_ratio: Annotated[  # -, modal damping
+        Fraction, Quantity(RATIO, unchecked=NOT_REVIEWED)
+    ] = 0.0
+    modal_mass: Annotated[Positive, _assumed(MASS)]  # kg, for the shapes below
+    # per contact station: vertical plane, the upward deflection w_z; lateral plane, the
+    # fore-aft deflection u (in the sense the wheelset's yaw moves contact 0) [-]
+    shape: Annotated[dict[str, Number], _MODE_SHAPE]
+    # per contact station: vertical plane, the wheel's roll dw_z/dy about the longitudinal
+    # axis (y towards contact 0); lateral plane, its rotation about the vertical axis in the
+    # sense of the wheelset's yaw [1/m]
+    rotation: Annotated[dict[str, Number], _MODE_ROTATION] = {}
+    # per contact station: the deflection (as ``shape``) at the axle box on that side: the
+    # shaker's point (vertical) or where [rig.suspension]'s longitudinal springs act
+    # (lateral); default: ``shape`` (the box above its contact) [-]
+    axle_box_shape: Annotated[dict[str, Number], _MODE_SHAPE] = {}
+
+
+class RigBendingSpec(Section):
+    """``[rig.bending]``: the wheelset's bending modes at the contacts (vertical: on the
+    linearised Hertz normal stiffness of each contact, the shaker at its axle box; lateral:
+    fore-aft deflection and wheel yaw), with the wheelset's rigid bounce and roll on the
+    contacts when a vertical mode is given (docs/simulate.md)."""
+
+    modes: list[RigBendingModeSpec]
+    wheelset_mass: Annotated[Positive | None, _assumed(MASS)] = None  # kg, bounce (vertical)
+    roll_inertia: Annotated[Positive | None, _assumed(INERTIA)] = None  # kg m^2, roll
+    shaker_arm: Annotated[  # m, lateral distance of the shaker's axle box from the centre
+        Positive | None, _assumed(LENGTH)
+    ] = None  # default: half_gauge (the shaker above its contact)
+    roller_radius: Annotated[Positive | None, _assumed(LENGTH)] = None  # m, Hertz (or spin's)
+    roller_crown_radius: Annotated[Positive | None, _assumed(LENGTH)] = None  # m (or spin's)
+    wheel_profile_radius: Annotated[Positive | None, _assumed(LENGTH)] = None  # m (or spin's)
+    youngs_modulus: Annotated[Positive, _assumed(MODULUS)] = 2.1e11  # Pa, steel (Hertz)
+    poisson_ratio: Annotated[  # -, steel (Hertz)
+        Fraction, Quantity(RATIO, unchecked="rig_problems: must be < 0.5")
+    ] = 0.3
 
 
 class RigSpec(Section):
@@ -164,6 +223,7 @@ class RigSpec(Section):
     suspension: RigSuspensionSpec | None = None  # lateral and yaw DOFs
     roller: RigRollerSpec | None = None  # roller inertia and drive compliance
     spin: RigSpinSpec | None = None  # spin creepage
+    bending: RigBendingSpec | None = None  # the wheelset's bending modes at the contacts
 
 
 def rig_problems(config: Config, stations: list[str]) -> list[Problem]:
@@ -233,6 +293,7 @@ def rig_problems(config: Config, stations: list[str]) -> list[Problem]:
         )
     out.extend(_load_transfer_problems(config))
     out.extend(_multibody_problems(config))
+    out.extend(_bending_problems(config, contacts))
     ex = rig.excitation
     if ex.kind == "dwell" and ex.frequency_hz is None:
         out.append(Problem("rig.excitation.frequency_hz", 'missing: kind "dwell" needs it'))
@@ -359,13 +420,83 @@ def _multibody_problems(config: Config) -> list[Problem]:
                     f"must be < 1 rad (got {show_value(rig.spin.contact_angle)}; in radians?)",
                 )
             )
-    extended = sus is not None or rig.roller is not None or rig.spin is not None
+    extended = any(x is not None for x in (sus, rig.roller, rig.spin, rig.bending))
     if extended and rig.relaxation_length > 0.0:
         out.append(
             Problem(
                 "rig.relaxation_length",
-                "must be 0 with [rig.suspension], [rig.roller] or [rig.spin] "
+                "must be 0 with [rig.suspension], [rig.roller], [rig.spin] or [rig.bending] "
                 f"(quasi-static creep) (got {show_value(rig.relaxation_length)})",
             )
         )
+    return out
+
+
+def _bending_problems(config: Config, contacts: list[str]) -> list[Problem]:
+    """Rules of ``[rig.bending]``: shapes at the contact stations, the vertical modes' rigid
+    bounce and roll, the Hertz contact's geometry."""
+    rig = config.rig
+    assert rig is not None
+    bend = rig.bending
+    if bend is None:
+        return []
+    out: list[Problem] = []
+    vertical = [m for m in bend.modes if m.plane == "vertical"]
+    if not bend.modes:
+        out.append(Problem("rig.bending.modes", "missing: give at least one mode"))
+    for i, m in enumerate(bend.modes):
+        for key in ("shape", "rotation", "axle_box_shape"):
+            for name in getattr(m, key):
+                if name not in contacts:
+                    out.append(
+                        Problem(
+                            f"rig.bending.modes[{i}].{key}.{name}",
+                            f"not a contact station{did_you_mean(name, contacts)}; contacts "
+                            f"are {', '.join(contacts)}",
+                        )
+                    )
+        if not m.shape and not m.rotation:
+            out.append(
+                Problem(
+                    f"rig.bending.modes[{i}].shape", "missing: the mode's shape at the contacts"
+                )
+            )
+    if vertical:
+        for key in ("wheelset_mass", "roll_inertia"):
+            if getattr(bend, key) is None:
+                out.append(
+                    Problem(
+                        f"rig.bending.{key}",
+                        "missing: vertical modes need the wheelset's rigid bounce and roll on "
+                        "the contacts",
+                    )
+                )
+        if rig.half_gauge is None:
+            out.append(Problem("rig.half_gauge", "missing: vertical bending modes need it"))
+        spin = rig.spin
+        for key in ("roller_radius", "roller_crown_radius"):
+            if getattr(bend, key) is None and (spin is None or getattr(spin, key) is None):
+                out.append(
+                    Problem(
+                        f"rig.bending.{key}",
+                        "missing: the Hertz normal stiffness of the contacts needs it (or "
+                        "[rig.spin]'s)",
+                    )
+                )
+        if bend.poisson_ratio >= 0.5:
+            out.append(
+                Problem(
+                    "rig.bending.poisson_ratio",
+                    f"must be < 0.5 (got {show_value(bend.poisson_ratio)})",
+                )
+            )
+    if any(m.plane == "lateral" for m in bend.modes) or vertical:
+        if not (config.creep and config.creep.combined):
+            out.append(
+                Problem(
+                    "rig.bending",
+                    "needs [creep] combined = true (the modes move the contacts sideways and "
+                    "yaw the wheels: lateral creep forces)",
+                )
+            )
     return out
