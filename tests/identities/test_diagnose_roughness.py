@@ -101,3 +101,37 @@ def test_generated_family_finds_the_corrugation_within_its_resolution(seed):
     p = s.peaks[0]
     assert abs(p.wavelength_m / lam - 1) <= p.resolution + 0.01, (p.wavelength_m, lam)
     assert p.amplitude_m == pytest.approx(amp, rel=0.15)
+
+
+def test_a_short_record_finds_the_rutting_near_its_longest_searched_wavelength():
+    """8 m of record (the first trial lost 0.1675 m and the stronger of two lines here)."""
+    rng = np.random.default_rng(17)
+    x = np.arange(0, 8.0, 1e-3)
+    r = broadband(rng, x.size, 1e-3, 3e-6) + 20e-6 * np.sin(2 * np.pi * x / 0.1675)
+    s = record_spectrum(x, r)
+    assert s.wavelength_range_m[1] > 0.3
+    assert abs(s.peaks[0].wavelength_m / 0.1675 - 1) < s.peaks[0].resolution
+    assert s.peaks[0].amplitude_m == pytest.approx(20e-6, rel=0.05)
+    assert any("are not searched" in w for w in s.warnings)  # up to 0.5 m needs 12 m
+
+
+def test_two_lines_8_percent_apart_are_two_peaks_with_their_own_power():
+    rng = np.random.default_rng(15)
+    x = np.arange(0, 30.0, 1e-3)
+    r = broadband(rng, x.size, 1e-3, 3e-6)
+    r += 10e-6 * np.sin(2 * np.pi * x / 0.120) + 10e-6 * np.sin(2 * np.pi * x / 0.110 + 1.0)
+    peaks = sorted(record_spectrum(x, r).peaks, key=lambda p: p.wavelength_m)
+    assert [round(p.wavelength_m, 3) for p in peaks] == [0.110, 0.120]
+    assert [p.amplitude_m for p in peaks] == pytest.approx([10e-6, 10e-6], rel=0.05)
+
+
+def test_a_long_wave_undulation_is_not_a_unit_slip_and_encoder_noise_passes():
+    rng = np.random.default_rng(18)
+    x = np.arange(0, 30.0, 1e-3)
+    r = broadband(rng, x.size, 1e-3, 3e-6) + 15e-6 * np.sin(2 * np.pi * x / 0.12)
+    r += 1.5e-3 * np.sin(2 * np.pi * x / 10.0)  # a 10 m undulation, 1.5 mm: not roughness
+    jittered = x + 2e-6 * rng.standard_normal(x.size)
+    s = record_spectrum(jittered, r)
+    assert s.slips == []
+    assert s.rms_m < 1e-4
+    assert s.peaks[0].amplitude_m == pytest.approx(15e-6, rel=0.05)

@@ -124,8 +124,8 @@ def test_speed_gives_forward_and_backward_whirl(tmp_path):
     ("args", "expected"),
     [
         (["--speed", "10"], "--speed: needs --bending"),
-        (["--bending", "--speed", "ten"], "--speed: expected positive numbers in m/s"),
-        (["--bending", "--speed", "-5"], "--speed: expected positive numbers in m/s"),
+        (["--bending", "--speed", "ten"], "--speed: expected speeds >= 0 in m/s"),
+        (["--bending", "--speed", "-5"], "--speed: expected speeds >= 0 in m/s"),
     ],
 )
 def test_speed_usage_errors(args, expected):

@@ -18,6 +18,7 @@ from dvatool.cli.common import (
     fail_input,
     guarded,
     output,
+    warn,
     write_files,
 )
 from dvatool.io.render import OutputFormat
@@ -91,15 +92,19 @@ def modes(
 
     speeds: list[float] = []
     if speed is not None:
-        from dvatool.cli.diagnose import parse_list
-
         problems = [] if bending else ["--speed: needs --bending (the whirl of the bending modes)"]
         try:
-            speeds = parse_list(speed, "--speed", "m/s")
+            speeds = _speeds(speed)
         except ValueError as exc:
             problems.append(str(exc))
         if problems:
             fail_input(problems)
+        for v in speeds:
+            if v > MAX_PLAUSIBLE_SPEED:
+                warn(
+                    f"--speed: {v:g} m/s is {3.6 * v:.0f} km/h, faster than any train: is it "
+                    f"in km/h ({v / 3.6:.3g} m/s)?"
+                )
     ev = evaluation_or_exit(file, strict=strict)
     model = guarded(lambda: ev.model, str(file))
     if bending:
@@ -127,6 +132,26 @@ def modes(
     output(report, OutputFormat(format.value), config=config)
 
 
+MAX_PLAUSIBLE_SPEED = 100.0  # m/s (360 km/h): a faster --speed is warned about
+WHIRL_MODES = 4  # bending modes whirled without --count
+
+
+def _speeds(text: str) -> list[float]:
+    """``--speed V[,V...]``: finite speeds >= 0 [m/s] (0: at rest). ValueError, one line."""
+    out = []
+    for part in text.split(","):
+        try:
+            v = float(part)
+        except ValueError:
+            raise ValueError(
+                f"--speed: expected speeds >= 0 in m/s separated by commas (got {text!r})"
+            ) from None
+        if not 0.0 <= v < float("inf"):
+            raise ValueError(f"--speed: expected speeds >= 0 in m/s (got {part!r})")
+        out.append(v)
+    return out
+
+
 def _bending(ev, file, format, count, max_frequency, out, plot_format, speeds=()) -> None:
     """``--bending``: torsion and bending modes in one report (table, JSON, CSV, --out)."""
     import numpy as np
@@ -150,7 +175,7 @@ def _bending(ev, file, format, count, max_frequency, out, plot_format, speeds=()
     if speeds:
         from dvatool.model.gyroscopic import polar_inertias, whirl_modes
 
-        bent = int(np.count_nonzero(np.asarray(modes.planes) == "vertical"))
+        bent = WHIRL_MODES if not count else count
         whirl = guarded(
             lambda: whirl_modes(
                 stations,
@@ -191,7 +216,7 @@ def _bending(ev, file, format, count, max_frequency, out, plot_format, speeds=()
                     stations,
                     shafts,
                     polar=polar_inertias(config.wheelset),
-                    speeds=np.linspace(0.0, 1.25 * max(speeds), 61),
+                    speeds=np.linspace(0.0, 1.25 * max(max(speeds), 1.0), 61),
                     rolling_radius=config.wheelset.rolling_radius,
                     count=whirl.n_modes,
                 )

@@ -34,24 +34,29 @@ def _mechanisms(result: DiagnoseResult) -> list[tuple[str, int | None, float]]:
 
 
 def _mark_mechanisms(ax: Any, result: DiagnoseResult, speed: float, lo: float, hi: float) -> None:
-    for kind, mode, f in _mechanisms(result):
-        lam = speed / f
-        if not lo <= lam <= hi:
-            continue
+    """Each candidate's wavelength V / f dashed and named; a name within 5 % of the previous
+    one's wavelength goes to the top of the axes instead of the bottom (no overlap)."""
+    shown = sorted(
+        (speed / f, kind, mode) for kind, mode, f in _mechanisms(result) if lo <= speed / f <= hi
+    )
+    last = None
+    for lam, kind, mode in shown:
         colour, label = KIND_STYLE.get(kind, ("grey", kind))
         ax.axvline(lam, color=colour, ls="--", lw=0.9, alpha=0.8)
+        crowded = last is not None and abs(np.log(lam / last[0])) < 0.05 and not last[1]
         ax.annotate(
             label + ("" if mode is None else f" {mode}"),
-            (lam, 0.0),
+            (lam, 1.0 if crowded else 0.0),
             xycoords=("data", "axes fraction"),
-            xytext=(2, 4),
+            xytext=(2, -4 if crowded else 4),
             textcoords="offset points",
             rotation=90,
-            va="bottom",
+            va="top" if crowded else "bottom",
             ha="left",
             fontsize=7,
             color=colour,
         )
+        last = (lam, crowded)
 
 
 def _over(speed: float) -> Any:

@@ -30,7 +30,7 @@ ROUGHNESS_COLUMNS = [
     Column("resolution_percent", "± [%]", ".1f"),
     Column("level_db", "level [dB re 1 um]", ".1f"),
     Column("excess_db", "above background [dB]", ".1f"),
-    Column("amplitude_um", "amplitude [um]", ".3g"),
+    Column("amplitude_m", "amplitude [m]", ".3g"),
     Column("frequency_hz", "f [Hz]", ".4g"),
     Column("mechanism", "first candidate", "s"),
     Column("harmonic", "harmonic", "s"),
@@ -108,7 +108,7 @@ class DiagnoseReport:
                     "resolution_percent": 100.0 * p.resolution,
                     "level_db": p.level_db,
                     "excess_db": p.excess_db,
-                    "amplitude_um": None if p.amplitude_m is None else 1e6 * p.amplitude_m,
+                    "amplitude_m": p.amplitude_m,
                     "frequency_hz": d.frequency_hz,
                     "mechanism": "-"
                     if top is None
@@ -120,7 +120,8 @@ class DiagnoseReport:
             )
         what = (
             f"record of {rough.length_m:.4g} m, {rough.samples} samples at "
-            f"{1e3 * rough.spacing_m:.3g} mm, RMS {1e6 * rough.rms_m:.3g} um; Welch: "
+            f"{1e3 * rough.spacing_m:.3g} mm, RMS {1e6 * rough.rms_m:.3g} um at the searched "
+            "wavelengths; Welch: "
             f"{rough.averages} Hann segments of "
             f"{rough.segment_m:.3g} m"
             if rough.form == "record"

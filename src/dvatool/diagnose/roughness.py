@@ -48,6 +48,14 @@ HANN_OVERLAP_CORRELATION = 0.167  # Hann window at 50 % overlap (Welch 1967, Tab
 BANDS_M = 10.0 ** (-np.arange(0, 26) / 10.0)  # EN 15610 one-third-octave centres, 1 m..3.16 mm
 HALF_BAND = 2.0 ** (1.0 / 6.0)
 SEGMENT_BINS_MIN = 8  # a peak lies at least 8 bins above zero wavenumber (lambda <= L_seg / 8)
+GAP_BINS = 2  # bins on each side of a bin left out of its background (Hann main lobe)
+LEAST_BINS = 6  # bins on each side at least in a bin's background
+SPLIT_DB = 3.0  # two maxima in one region above the threshold are two peaks when the dip
+# between them is this much below the lower one [dB]
+SIDELOBE_DB = 25.0  # a maximum within SIDELOBE_BINS of a stronger one and this much lower is
+SIDELOBE_BINS = 4  # that one's window sidelobe, not a peak
+JITTER = 0.1  # positions may depart from the uniform grid by this fraction of the step
+CORRUGATION_MAX_M = 0.5  # the longest corrugation wavelength one expects to search [m]
 NYQUIST_MARGIN = 4  # a peak's wavelength is at least 4 samples
 RESOLUTION_WARNING = 0.05  # relative wavelength resolution above which a warning is given
 
@@ -258,9 +266,10 @@ def welch_dof(segments: int) -> float:
 
 
 def segment_samples(n: int) -> int:
-    """Welch segment length for ``n`` samples: the largest power of two <= n / 4 (K >= 7
-    segments at 50 % overlap), at least 64 samples and at most n."""
-    return int(min(n, max(64, 2 ** int(np.floor(np.log2(max(n / 4.0, 1.0)))))))
+    """Welch segment length for ``n`` samples: ``n // 3``, five segments at 50 % overlap (the
+    longest segments, the finest resolution, that still average five estimates), at least 64
+    samples and at most n."""
+    return int(min(n, max(64, n // 3)))
 
 
 def record_psd(distance_m: np.ndarray, roughness_m: np.ndarray, nperseg: int | None = None):
@@ -277,14 +286,30 @@ def record_psd(distance_m: np.ndarray, roughness_m: np.ndarray, nperseg: int | N
     return nu, s, k, n
 
 
-def running_median(nu: np.ndarray, s: np.ndarray, ratio: float = 2.0 ** (1.0 / 3.0)) -> np.ndarray:
-    """Median of ``s`` over nu / ratio ... nu ratio at each bin (the peak's own bin included).
-    Vectorised over bins by a sorted sliding window. [unit of s]"""
+def background_median(
+    nu: np.ndarray,
+    s: np.ndarray,
+    ratio: float = 2.0 ** (1.0 / 3.0),
+    *,
+    gap: int = GAP_BINS,
+    least: int = LEAST_BINS,
+) -> np.ndarray:
+    """The background of ``s`` at each bin: the median over nu / ratio ... nu ratio, leaving
+    out the ``gap`` bins on each side of the bin itself (a Hann line's main lobe, so that a
+    peak does not raise its own background), and widened to at least ``least`` bins on each
+    side where the octave window holds fewer (low wavenumbers). [unit of s]"""
     out = np.full_like(s, np.nan)
+    n = nu.size
     lo = np.searchsorted(nu, nu / ratio, side="left")
     hi = np.searchsorted(nu, nu * ratio, side="right")
-    for i in range(1, nu.size):  # windows differ per bin; O(N log N) with numpy's median
-        out[i] = np.median(s[lo[i] : hi[i]])
+    for i in range(1, n):
+        a = min(int(lo[i]), i - gap - least)
+        b = max(int(hi[i]), i + gap + least + 1)
+        left = s[max(a, 1) : max(i - gap, 1)]
+        right = s[min(i + gap + 1, n) : min(b, n)]
+        window = np.concatenate([left, right])
+        if window.size:
+            out[i] = np.median(window)
     return out
 
 
@@ -318,53 +343,55 @@ def record_spectrum(
     max_peaks: int = MAX_PEAKS,
 ) -> RoughnessSpectrum:
     """The spectrum, one-third-octave levels and peaks of a measured record (module docstring)."""
+    from scipy.signal import find_peaks
     from scipy.stats import chi2
 
     warnings: list[str] = []
     n = distance_m.size
-    dx_all = np.diff(distance_m)
     dx = float((distance_m[-1] - distance_m[0]) / (n - 1))
-    jitter = float(np.max(np.abs(dx_all - dx)) / dx)
-    if jitter > 0.01:
-        i = int(np.argmax(np.abs(dx_all - dx)))
+    drift = np.abs(distance_m - (distance_m[0] + dx * np.arange(n)))
+    if float(np.max(drift)) > JITTER * dx:
+        i = int(np.argmax(drift))
         raise RoughnessFileError(
             [
-                f"distance_m: not uniformly sampled (step {dx_all[i]:.6g} m at sample {i + 2}, the "
-                f"mean step {dx:.6g} m): resample the record to a uniform spacing"
+                f"distance_m: not uniformly sampled: sample {i + 1} (line order) is "
+                f"{drift[i]:.3g} m from the uniform grid of the mean step {dx:.6g} m (at most "
+                f"{100 * JITTER:.0f} % of a step): resample the record to a uniform spacing"
             ]
         )
     nu, s, k, nseg = record_psd(distance_m, roughness_m)
     seg_m = nseg * dx
     dnu = nu[1] - nu[0]
-    detrended = roughness_m - np.polyval(np.polyfit(distance_m, roughness_m, 1), distance_m)
-    rms = float(np.sqrt(np.mean(detrended**2)))
     lam_max = seg_m / SEGMENT_BINS_MIN
     lam_min = NYQUIST_MARGIN * dx
     searched = (nu >= 1.0 / lam_max) & (nu <= 1.0 / lam_min)
+    rms = float(np.sqrt(np.sum(s[searched]) * dnu))  # RMS in the searched band [m]
     dof = welch_dof(k)
     bias = float(chi2.median(dof) / dof)
-    background = running_median(nu, s) / bias
+    background = background_median(nu, s) / bias
     m = int(np.count_nonzero(searched))
     chance_db = float(10.0 * np.log10(chi2.isf(FALSE_ALARM / max(m, 1), dof) / dof))
     threshold_db = max(prominence_db, chance_db)
     ratio_db = np.full_like(s, -np.inf)
     ok = searched & (background > 0) & (s > 0)
     ratio_db[ok] = 10.0 * np.log10(s[ok] / background[ok])
-    above = ratio_db > threshold_db
+    level = 10.0 * np.log10(np.maximum(s, 1e-300))
+    tops, _ = find_peaks(level, prominence=SPLIT_DB)
+    tops = [int(t) for t in tops if ratio_db[t] > threshold_db]
+    tops = _without_sidelobes(tops, level)
     peaks: list[RoughnessPeak] = []
-    i = 0
-    while i < nu.size:
-        if not above[i]:
-            i += 1
-            continue
-        j = i
-        while j + 1 < nu.size and above[j + 1]:
-            j += 1
-        top = i + int(np.argmax(s[i : j + 1]))
-        lo, hi = top, top  # the excess: the bins above the background around the top
-        while lo - 1 > 0 and s[lo - 1] > background[lo - 1]:
+    for n_top, top in enumerate(tops):
+        # the peak's bins: above the background, not past the dip to a neighbouring peak
+        left_end = 1 if n_top == 0 else tops[n_top - 1] + int(np.argmin(s[tops[n_top - 1] : top]))
+        right_end = (
+            nu.size - 1
+            if n_top == len(tops) - 1
+            else top + int(np.argmin(s[top : tops[n_top + 1] + 1]))
+        )
+        lo, hi = top, top
+        while lo - 1 >= max(left_end, 1) and s[lo - 1] > background[lo - 1]:
             lo -= 1
-        while hi + 1 < nu.size and s[hi + 1] > background[hi + 1]:
+        while hi + 1 <= right_end and s[hi + 1] > background[hi + 1]:
             hi += 1
         power = float(np.sum(s[lo : hi + 1] - background[lo : hi + 1]) * dnu)
         delta = _parabola(*np.log(s[top - 1 : top + 2])) if 0 < top < nu.size - 1 else 0.0
@@ -378,7 +405,6 @@ def record_spectrum(
                 amplitude_m=float(np.sqrt(2.0 * max(power, 0.0))),
             )
         )
-        i = max(j, hi) + 1
     peaks = _harmonics(sorted(peaks, key=lambda p: -p.level_db))[:max_peaks]
     for p in peaks:
         if p.resolution > RESOLUTION_WARNING:
@@ -386,9 +412,15 @@ def record_spectrum(
             warnings.append(
                 f"--roughness {file}: the {p.wavelength_m:.4g} m peak is resolved to "
                 f"±{100 * p.resolution:.0f} % only (Welch segments of {seg_m:.3g} m): "
-                f"a record of at least "
-                f"{4 * need:.3g} m fixes it to ±2 %"
+                f"a record of at least {3 * need:.3g} m fixes it to ±2 %"
             )
+    if lam_max < CORRUGATION_MAX_M:
+        warnings.append(
+            f"--roughness {file}: wavelengths above {lam_max:.3g} m are not searched (a "
+            f"{n * dx:.3g} m record: Welch segments of {seg_m:.3g} m, 8 bins at least); a "
+            f"record of {3 * SEGMENT_BINS_MIN * CORRUGATION_MAX_M:.3g} m or longer searches up "
+            f"to {CORRUGATION_MAX_M:g} m"
+        )
     slips, notes = _record_plausibility(file, dx, rms)
     warnings += notes
     return RoughnessSpectrum(
@@ -413,14 +445,27 @@ def record_spectrum(
     )
 
 
+def _without_sidelobes(tops: list[int], level: np.ndarray) -> list[int]:
+    """``tops`` (ascending bins) without the window sidelobes of a stronger top: within
+    :data:`SIDELOBE_BINS` of it and :data:`SIDELOBE_DB` lower."""
+    keep = []
+    for t in tops:
+        near = [u for u in tops if u != t and abs(u - t) <= SIDELOBE_BINS]
+        if any(level[u] - level[t] >= SIDELOBE_DB for u in near):
+            continue
+        keep.append(t)
+    return keep
+
+
 def _record_plausibility(file: str, dx: float, rms: float) -> tuple[list[str], list[str]]:
     """(likely unit slips, other warnings) of a record's spacing [m] and RMS [m]."""
     slips, notes = [], []
     if rms > 1e-3:
         unit = "um (x 1e-6)" if rms >= 1.0 else "mm (x 1e-3)"
         slips.append(
-            f"--roughness {file}: roughness_m: RMS {rms:.3g} m; rail roughness is microns "
-            f"to a fraction of a millimetre (< 1e-3 m): is it in {unit}?"
+            f"--roughness {file}: roughness_m: RMS {rms:.3g} m at the searched wavelengths; "
+            f"rail roughness there is microns to a fraction of a millimetre (< 1e-3 m): is it "
+            f"in {unit}?"
         )
     if dx >= 0.5:
         slips.append(
@@ -488,6 +533,11 @@ def band_spectrum(
             "half the median band"
         )
     slips = []
+    if np.max(wavelength_m) > 5.0:
+        slips.append(
+            f"--roughness {file}: wavelength_m: up to {np.max(wavelength_m):.4g} m; a roughness "
+            "spectrum spans about 1 mm to 1 m: is it in mm (x 1e-3)?"
+        )
     if np.max(level_db) > 60.0 or np.max(level_db) < -60.0:
         slips.append(
             f"--roughness {file}: level_db: largest {np.max(level_db):.3g} dB; levels are "

@@ -32,7 +32,7 @@ if TYPE_CHECKING:
 
 BAND = 1.1  # a candidate's band: f_c / BAND ... BAND f_c
 LISTED = 2.5  # candidates within a factor LISTED of the measured frequency are listed
-GRID_POINTS = 600  # growth grid per wavelength (geometric)
+GRID_PER_DECADE = 1000  # growth grid: f = 10^(k / 1000) Hz, the same points for every query
 ABSORBER_HELPS = 0.8  # growth peak with / without below which the absorber is said to help
 
 
@@ -146,7 +146,12 @@ def _torsion_change_db(design: Any, frequency_hz: float) -> float | None:
 def _growth_grid(config: Config, model: Any, speed: float, f_lo: float, f_hi: float, file: str):
     from dvatool.corrugation.envelope import speed_envelope
 
-    f = np.geomspace(f_lo, f_hi, GRID_POINTS)
+    # anchored at 1 Hz, so that a mechanism's growth peak and band maximum are the same numbers
+    # whatever wavelength asks for them (a grid spanning each query's own range moved them)
+    k = np.arange(
+        np.floor(np.log10(f_lo) * GRID_PER_DECADE), np.ceil(np.log10(f_hi) * GRID_PER_DECADE) + 1
+    )
+    f = 10.0 ** (k / GRID_PER_DECADE)
     e = speed_envelope(config, model, np.array([speed]), f, file)
     return f, e.growth_without[0], e.growth_with[0]
 
@@ -316,7 +321,7 @@ def verdict(candidates: list[Candidate], design: Any, frequency_hz: float) -> st
             "indicated."
         )
     top = candidates[0]
-    where = f"{_name(top)} ({top.frequency_hz:.4g} Hz, {100 * top.offset:+.0f} % from its " + (
+    where = f"{_name(top)} ({top.frequency_hz:.4g} Hz, {round(100 * top.offset):+d} % from its " + (
         "growth peak)" if top.in_growth_model else "natural frequency)"
     )
     if not top.in_band:
