@@ -58,7 +58,9 @@ def index_rows(result: BatchResult) -> tuple[list[str], list[IndexRow]]:
     names = sorted({f for r in result.records for f in r["figures"]}, key=natural_order)
     rows: list[IndexRow] = []
     for r in result.records:
-        reasons = list(r["errors"]) + [c["message"] for c in r["criteria"] if c["status"] == "fail"]
+        reasons = list(r["errors"]) + [
+            c["message"] for c in r["criteria"] if c["status"] in ("fail", "not_evaluated")
+        ]
         report = f"{r['config']}/{REPORT_FILE}"
         rows.append(
             IndexRow(
