@@ -9,7 +9,7 @@ from typing import Annotated, Any, NoReturn
 
 import typer
 
-from dvatool.cli.common import _escape, fail_input, info, stderr, stdout_console, warn
+from dvatool.cli.common import _escape, fail_input, info, stderr_console, stdout_console, warn
 from dvatool.io.render import OutputFormat
 
 
@@ -227,7 +227,7 @@ class _progress:
                 BarColumn(),
                 MofNCompleteColumn(),
                 TextColumn("{task.description}"),
-                console=stderr,
+                console=stderr_console(),
                 transient=True,
             )
             self.bar.start()

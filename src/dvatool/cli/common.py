@@ -6,26 +6,35 @@ import os
 import sys
 from collections.abc import Callable
 from enum import StrEnum
+from functools import cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, NoReturn
 
 import typer
-from rich.console import Console
 
 from dvatool.io.render import OutputFormat
 
 if TYPE_CHECKING:
+    from rich.console import Console
+
     from dvatool.config import Config
     from dvatool.evaluation import Evaluation
 
-# Only the standard library, typer, rich and dvatool.io.render at import time: ``dvatool
-# --help`` and ``--version`` load neither pydantic nor numpy nor the config models; each
-# command imports what it needs when it runs.
+# Only the standard library, typer and dvatool.io.render at import time: ``dvatool --help``
+# and ``--version`` load neither pydantic nor numpy nor the config models; each command
+# imports what it needs when it runs. rich's console too is made when first written to
+# (``dvatool design -f json`` without warnings never needs it).
 
 EXIT_CRITERIA = 1
 EXIT_INPUT = 2
 
-stderr = Console(stderr=True, highlight=False, soft_wrap=True)
+
+@cache
+def stderr_console() -> Console:
+    """The console of messages (warnings, errors, progress): stderr, made on first use."""
+    from rich.console import Console
+
+    return Console(stderr=True, highlight=False, soft_wrap=True)
 
 
 class PlotFormat(StrEnum):
@@ -72,21 +81,23 @@ PIPED_WIDTH = 200  # columns of tables written to a file or a pipe without COLUM
 def stdout_console() -> Console:
     """The console of tables: as wide as the terminal; written to a file or a pipe, ``COLUMNS``
     if set, else :data:`PIPED_WIDTH` (a file has no width to follow: rows are not wrapped)."""
+    from rich.console import Console
+
     piped = not sys.stdout.isatty() and "COLUMNS" not in os.environ
     return Console(highlight=False, soft_wrap=False, width=PIPED_WIDTH if piped else None)
 
 
 def warn(message: str) -> None:
-    stderr.print(f"[yellow]warning:[/] {_escape(message)}", markup=True, highlight=False)
+    stderr_console().print(f"[yellow]warning:[/] {_escape(message)}", markup=True, highlight=False)
 
 
 def info(message: str) -> None:
-    stderr.print(message, markup=False, highlight=False)
+    stderr_console().print(message, markup=False, highlight=False)
 
 
 def fail_input(lines: list[str]) -> NoReturn:
     for line in lines:
-        stderr.print(f"[red]error:[/] {_escape(line)}", markup=True, highlight=False)
+        stderr_console().print(f"[red]error:[/] {_escape(line)}", markup=True, highlight=False)
     raise typer.Exit(EXIT_INPUT)
 
 
@@ -96,11 +107,26 @@ def _escape(text: str) -> str:
     return escape(text)
 
 
-def implausible_lines(config: Config, path: Path | str) -> list[str]:
-    """The input's plausibility warnings (likely unit slips), one line each, naming the file."""
+_CHECKED: list[tuple[Config, list[str]]] = []  # the last configs checked, and their warnings
+
+
+def implausible(config: Config) -> list[str]:
+    """:func:`dvatool.plausibility.plausibility_warnings` of ``config``, checked once per
+    command (loading, the evaluation and the JSON payload all ask; a config of 200 modes has
+    2,000 numbers to look up)."""
+    for checked, lines in _CHECKED:
+        if checked is config:
+            return list(lines)
     from dvatool.plausibility import plausibility_warnings
 
-    return [f"{path}: {w}" for w in plausibility_warnings(config)]
+    lines = plausibility_warnings(config)
+    _CHECKED[:] = [(config, lines), *_CHECKED[:3]]
+    return list(lines)
+
+
+def implausible_lines(config: Config, path: Path | str) -> list[str]:
+    """The input's plausibility warnings (likely unit slips), one line each, naming the file."""
+    return [f"{path}: {w}" for w in implausible(config)]
 
 
 def load_or_exit(path: Path, *, strict: bool = False, need_model: bool = True) -> Config:
@@ -109,13 +135,12 @@ def load_or_exit(path: Path, *, strict: bool = False, need_model: bool = True) -
     ``need_model=False``: a config of ``[[measurements]]`` without modes is valid (identify)."""
     from dvatool.config import load_config
     from dvatool.io.problems import ConfigError
-    from dvatool.plausibility import plausibility_warnings
 
     try:
         config = load_config(path, need_model=need_model, warn=False)  # printed below
     except ConfigError as exc:
         fail_input(exc.lines())
-    lines = [f"{path}: {w}" for w in plausibility_warnings(config)]
+    lines = implausible_lines(config, path)
     if strict and lines:
         fail_input([f"{line} (--strict)" for line in lines])
     for line in lines:
@@ -215,15 +240,14 @@ def output(
     and the command's ``warnings`` (``warnings``, only when there are any)."""
     found: list[str] = []
     if config is not None:
-        from dvatool.plausibility import plausibility_warnings
-
-        found = plausibility_warnings(config)
+        found = implausible(config)
     found += [w for w in warnings or [] if w not in found]
     if found:
         result = _Warned(result, found)
     from dvatool.io.render import emit
 
-    emit(result, fmt, stdout_console(), sys.stdout.write)
+    console = stdout_console() if fmt is OutputFormat.table else None  # rich only for tables
+    emit(result, fmt, console, sys.stdout.write)
 
 
 def write_files(out: Path, files: dict[str, bytes]) -> list[Path]:

@@ -22,7 +22,7 @@ from dvatool.cli.common import (
     load_or_exit,
     output,
     run_or_exit,
-    stderr,
+    stderr_console,
     write_files,
 )
 from dvatool.io.render import OutputFormat
@@ -42,7 +42,7 @@ class _ProgressBar:
         self.label = label
         self.done = 0
         self.start = time.perf_counter()
-        self.enabled = stderr.is_terminal
+        self.enabled = stderr_console().is_terminal
         self.bar = None
         self.task = None
         self.lock = threading.Lock()
@@ -59,7 +59,7 @@ class _ProgressBar:
                     return
                 from rich.progress import Progress
 
-                self.bar = Progress(console=stderr, transient=True)
+                self.bar = Progress(console=stderr_console(), transient=True)
                 self.bar.start()
                 self.task = self.bar.add_task(self.label, total=self.total)
             self.bar.update(self.task, completed=self.done)

@@ -17,7 +17,7 @@ from dvatool.cli.common import (
     info,
     load_or_exit,
     output,
-    stderr,
+    stderr_console,
     warn,
     write_files,
 )
@@ -90,7 +90,7 @@ def simulate(
     if show:
         from rich.progress import Progress
 
-        with Progress(console=stderr, transient=True) as bar:
+        with Progress(console=stderr_console(), transient=True) as bar:
             tasks: dict[str, int] = {}
 
             def tick(label: str, fraction: float) -> None:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 import typer
 
-from dvatool.cli.common import EXIT_CRITERIA, _escape, info, stderr, warn
+from dvatool.cli.common import EXIT_CRITERIA, _escape, info, stderr_console, warn
 
 if TYPE_CHECKING:
     from dvatool.config import Config
@@ -33,7 +33,7 @@ def check_criteria(config: Config, figures: Mapping[str, float], file: str) -> N
         if v.status == "pass":
             info(f"criterion passed: {file}: {v.message()}")
         elif v.status == "fail":
-            stderr.print(
+            stderr_console().print(
                 f"[red]criterion failed:[/] {_escape(f'{file}: {v.message()}')}",
                 markup=True,
                 highlight=False,

@@ -63,13 +63,13 @@ def _outputs(result: CorrugationResult, options: OutputOptions, ev: Evaluation) 
 
 
 def _applies(config: Config) -> bool:
-    from dvatool.corrugation.run import REQUIRED_SECTIONS
+    from dvatool.corrugation.schema import REQUIRED_SECTIONS
 
     return all(getattr(config, s) is not None for s in REQUIRED_SECTIONS)
 
 
 def _absent(config: Config) -> str:
-    from dvatool.corrugation.run import REQUIRED_SECTIONS
+    from dvatool.corrugation.schema import REQUIRED_SECTIONS
 
     missing = [f"[{s}]" for s in REQUIRED_SECTIONS if getattr(config, s) is None]
     return "needs " + ", ".join(missing)

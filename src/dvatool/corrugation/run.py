@@ -21,6 +21,7 @@ from dvatool.corrugation.growth import (
     months_between_grindings,
     roll_slip_flags,
 )
+from dvatool.corrugation.schema import REQUIRED_SECTIONS
 from dvatool.corrugation.track import (
     Rail,
     Support,
@@ -44,7 +45,6 @@ if TYPE_CHECKING:
     from dvatool.config import Config
 
 DEFAULT_FREQUENCY = (10.0, 300.0, 2901)  # Hz: LO, HI, N (0.1 Hz steps)
-REQUIRED_SECTIONS = ("operation", "vehicle", "track", "wear")
 
 
 def corrugation_problems(config: Config) -> list[Problem]:

@@ -46,6 +46,10 @@ _LOSS = Quantity(LOSS_FACTOR, plausible=(0.0, 2.0), what="a loss factor", slips=
 CreepLawName = Literal["kalker-linear", "shen-hedrick-elkins", "polach", "exponential"]
 
 
+# the sections a corrugation study needs (with [contact] and [creep] optional)
+REQUIRED_SECTIONS = ("operation", "vehicle", "track", "wear")
+
+
 class CreepSpec(Section):
     law: CreepLawName = "polach"
     friction: Annotated[Positive, _RATIO] = 0.35  # mu_0, friction at zero slip velocity

@@ -251,13 +251,23 @@ class KeyIndex(Generic[T]):
     def __init__(self, pairs: Iterable[tuple[str, T]]) -> None:
         patterns = [(pattern_segments(key), value) for key, value in pairs]
         self._patterns = sorted(patterns, key=lambda pv: pv[0].count(ANY))
+        # the answer depends on a location's keys and on where it has indices, not on the
+        # indices: one scan per such shape (200 modes are one shape, not 200 scans)
+        self._found: dict[tuple[Any, ...], T | None] = {}
 
     def lookup(self, location: Sequence[Any]) -> T | None:
         """The value at a location such as ``("wheelset", "shafts", 0, "diameter")``."""
-        for segments, value in self._patterns:
-            if pattern_matches(segments, location):
-                return value
-        return None
+        shape = tuple(_INDEX if isinstance(loc, int) else loc for loc in location)
+        try:
+            return self._found[shape]
+        except KeyError:
+            pass
+        found = next((v for s, v in self._patterns if pattern_matches(s, location)), None)
+        self._found[shape] = found
+        return found
+
+
+_INDEX = object()  # an array index in KeyIndex's shapes of locations
 
 
 @dataclass(frozen=True)
