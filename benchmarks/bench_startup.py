@@ -1,8 +1,12 @@
 """Benchmark: each command's wall time against the import floor of its dependencies.
 
 Every command runs in a fresh process, ``--runs`` times (default 9), interleaved with the
-floors so that a change in the machine's load hits both alike; the median is reported with
-its ratio to the floor:
+floors so that a change in the machine's load hits both alike; the median wall time and the
+median CPU time (user + system of the child process) are reported with their ratios to the
+floor (on a loaded machine the CPU ratio is the steadier one). dvatool's modules are
+byte-compiled first, as an installed package is: with ``PYTHONDONTWRITEBYTECODE`` set (as on
+some CI machines) an editable install would otherwise compile ~70 modules on every run while
+the libraries of the floor come compiled.
 
 - floor of the commands that compute: ``python -c "import numpy, pydantic, typer, rich"``;
 - the floor of *using* them: ``USAGE_FLOOR``, a one-command typer app with ``dvatool
@@ -13,7 +17,7 @@ its ratio to the floor:
 - floor of ``--help`` / ``--version``: ``python -c "import typer, rich"`` (they must import
   neither pydantic nor numpy nor the config models; checked here too);
 - ``dvatool modes`` of the shaft-line metro wheelset (no scipy: checked);
-- ``dvatool design configs/ltn_inrets_bench.toml --format json`` (target: within 1.3x);
+- ``dvatool design configs/ltn_inrets_bench.toml --format json`` (issue 29: within 1.5x of the import floor);
 - ``dvatool sensitivity configs/ltn_inrets_bench.toml -p inertia --format json``;
 - the simulate kernel's warm start-up (import + first call on a tiny problem), wall time and
   peak memory over a bare ``python -c pass``: the C kernel (built at install) against
@@ -32,6 +36,7 @@ for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ[var] = "1"
 
 import argparse  # noqa: E402
+import resource  # noqa: E402
 import statistics  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
@@ -127,15 +132,19 @@ app()
 """
 
 
-def once(cmd: list[str]) -> tuple[float, float]:
+def once(cmd: list[str]) -> tuple[float, float, float]:
+    """Wall time [s], CPU time (user + system) [s] and reported peak RSS [MB] of one run."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     out = subprocess.run(cmd, capture_output=True, text=True, check=False)
     wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
     if out.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)}: exit {out.returncode}\n{out.stderr}")
     lines = out.stderr.strip().splitlines()
     rss = float(lines[-1]) / 1024 if lines and lines[-1].isdigit() else float("nan")
-    return wall, rss
+    return wall, cpu, rss
 
 
 def imported(args: list[str], modules: tuple[str, ...]) -> list[str]:
@@ -177,6 +186,7 @@ def main() -> None:
             "json",
         ],
     }
+    subprocess.run([PY, "-m", "compileall", "-q", str(ROOT / "src" / "dvatool")], check=False)
     with tempfile.TemporaryDirectory() as cache:
         env_cache = dict(os.environ, NUMBA_CACHE_DIR=cache)
         # asked in a child: the peak RSS a child reports starts from its parent's at fork, so
@@ -200,6 +210,7 @@ def main() -> None:
         subprocess.run(kernels["numba"], env=env_cache, capture_output=True, check=True)
         cold = time.perf_counter() - t0  # the numba kernel's compilation
         times: dict[str, list[float]] = {k: [] for k in cases}
+        cpus: dict[str, list[float]] = {k: [] for k in cases}
         sim: dict[str, list[tuple[float, float]]] = {
             **{k: [] for k in kernels},
             "numba floor": [],
@@ -209,28 +220,33 @@ def main() -> None:
         os.environ["NUMBA_CACHE_DIR"] = cache
         for _ in range(runs):
             for name, cmd in cases.items():
-                times[name].append(once(cmd)[0])
+                wall, cpu, _ = once(cmd)
+                times[name].append(wall)
+                cpus[name].append(cpu)
             for k, cmd in kernels.items():
-                sim[k].append(once(cmd))
-            sim["numba floor"].append(once(floor))
-            sim["numpy"].append(once(numpy_floor))
-            sim["bare"].append(once(bare))
-    med = {k: statistics.median(v) for k, v in times.items()}
-    heavy = med["floor: import numpy, pydantic, typer, rich"]
-    light = med["floor: import typer, rich"]
-    usage = med["floor: using them (USAGE_FLOOR)"]
-    print(f"load average {os.getloadavg()[0]:.2f}; median of {runs} runs, interleaved")
-    for name, t in med.items():
-        ref = (
-            light
-            if name in ("dvatool --help", "dvatool --version", "floor: import typer, rich")
-            else heavy
-        )
-        ratio = "" if name.startswith("floor") else f"  ({t / ref:4.2f} x its floor"
-        if ref is heavy and not name.startswith("floor"):
-            ratio += f", {t / usage:4.2f} x the usage floor"
-        ratio += ")" if ratio else ""
-        print(f"  {name:<44}: {t:6.3f} s{ratio}")
+                sim[k].append(once(cmd)[::2])
+            sim["numba floor"].append(once(floor)[::2])
+            sim["numpy"].append(once(numpy_floor)[::2])
+            sim["bare"].append(once(bare)[::2])
+    load = os.getloadavg()[0]
+    print(f"load average {load:.2f} on {os.cpu_count()} cores; median of {runs} runs, interleaved")
+    for label, samples in (("wall", times), ("CPU", cpus)):
+        med = {k: statistics.median(v) for k, v in samples.items()}
+        heavy = med["floor: import numpy, pydantic, typer, rich"]
+        light = med["floor: import typer, rich"]
+        usage = med["floor: using them (USAGE_FLOOR)"]
+        print(f"{label} time:")
+        for name, t in med.items():
+            ref = (
+                light
+                if name in ("dvatool --help", "dvatool --version", "floor: import typer, rich")
+                else heavy
+            )
+            ratio = "" if name.startswith("floor") else f"  ({t / ref:4.2f} x its floor"
+            if ref is heavy and not name.startswith("floor"):
+                ratio += f", {t / usage:4.2f} x the usage floor"
+            ratio += ")" if ratio else ""
+            print(f"  {name:<44}: {t:6.3f} s{ratio}")
     print(
         "  --help imports:",
         imported(["--help"], ("numpy", "pydantic", "dvatool.config"))

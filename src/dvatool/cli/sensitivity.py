@@ -163,8 +163,6 @@ def sensitivity(
     Both metrics: the band-peak attenuation (physics.md §2) and the attenuation at the
     resonance frequency of the wheelset without absorber (seed Figure 8).
     """
-    from dvatool.io.files import OutputOptions
-    from dvatool.sensitivity.outputs import outputs
     from dvatool.sensitivity.report import MonteCarloReport, SweepReport
     from dvatool.sensitivity.run import default_workers
 
@@ -185,7 +183,10 @@ def sensitivity(
         scatter = spec.scatter if spec else None
         result = _monte_carlo(studies, scatter, monte_carlo, seed, threshold_db, workers, name)
         report = MonteCarloReport(result, console=format is OutputFormat.table)
-    if out is not None:
+    if out is not None:  # the file writers (and matplotlib) only when files are asked for
+        from dvatool.io.files import OutputOptions
+        from dvatool.sensitivity.outputs import outputs
+
         write_files(out, outputs(result, OutputOptions(plot_format=plot_format.value)))
     output(report, format, config=config)
     if monte_carlo is not None:
