@@ -50,15 +50,20 @@ try:
 except SystemExit as exc:
     code = exc.code or 0
 wall = time.perf_counter() - t0
-rss = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
-          resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss) / 1024
-print(f"@@ {wall:.4f} {rss:.1f} {code}", file=sys.stderr)
+me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+rss = max(me.ru_maxrss, kids.ru_maxrss) / 1024
+cpu = me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime  # worker processes included
+print(f"@@ {wall:.4f} {rss:.1f} {code} {cpu:.4f}", file=sys.stderr)
 """
+
+
+CPU: dict[tuple[str, ...], float] = {}  # best CPU time [s] of each command measured
 
 
 def measure(args: list[str], repeat: int = 1) -> tuple[float, float, float | None]:
     """Best wall time [s], the peak RSS [MB] of one process (main or a worker) and the
-    evaluation time the command reports ("N designs in T s"), best of ``repeat``."""
+    evaluation time the command reports ("N designs in T s"), best of ``repeat``; the best
+    CPU time (user + system, worker processes included) goes to :data:`CPU`."""
     best, peak, inner = np.inf, 0.0, None
     for _ in range(repeat):
         out = subprocess.run(
@@ -69,6 +74,8 @@ def measure(args: list[str], repeat: int = 1) -> tuple[float, float, float | Non
             raise RuntimeError(f"dvatool {' '.join(args)} failed:\n{out.stderr}")
         wall, rss = (float(v) for v in line[-1].split()[1:3])
         best, peak = min(best, wall), max(peak, rss)
+        cpu = float(line[-1].split()[4])
+        CPU[tuple(args)] = min(CPU.get(tuple(args), np.inf), cpu)
         found = re.search(r"designs in ([0-9.]+) s", out.stderr)
         if found:
             t = float(found.group(1))
@@ -119,36 +126,32 @@ def modal_metro(path: Path) -> Path:
     return path
 
 
+def mc_args(path: Path) -> list[str]:
+    return ["sensitivity", str(path), "--monte-carlo", "100000", "--seed", "1", "-f", "json"]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="fewer repeats, no 1e6 run")
     opts = parser.parse_args()
     repeat = 1 if opts.quick else 3
+    # byte-compiled as an installed package is (PYTHONDONTWRITEBYTECODE would compile every run)
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(ROOT / "src" / "dvatool")])
     print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores; BLAS threads 1")
     sizes = [3, 10, 50, 200]
     with tempfile.TemporaryDirectory() as tmp:
         files = {n: write_modal_config(Path(tmp) / f"m{n}.toml", n) for n in sizes}
         design = [measure(["design", str(files[n]), "-f", "json"], repeat) for n in sizes]
         table("design --format json, by number of modes", sizes, design)
-        mc = [
-            measure(
-                [
-                    "sensitivity",
-                    str(files[n]),
-                    "--monte-carlo",
-                    "100000",
-                    "--seed",
-                    "1",
-                    "-f",
-                    "json",
-                ],
-                repeat,
-            )
-            for n in sizes
-        ]
+        mc = [measure(mc_args(files[n]), repeat) for n in sizes]
         table("sensitivity --monte-carlo 100000, by number of modes", sizes, mc)
         i10, i200 = sizes.index(10), sizes.index(200)
-        print(f"  200 modes / 10 modes: {mc[i200][0] / mc[i10][0]:.2f} x (target <= 1.2)")
+        mc_cpu = [CPU[tuple(mc_args(files[n]))] for n in sizes]
+        print("  CPU time (worker processes included): " + ", ".join(f"{t:.2f} s" for t in mc_cpu))
+        print(
+            f"  200 modes / 10 modes: {mc[i200][0] / mc[i10][0]:.2f} x wall, "
+            f"{mc_cpu[i200] / mc_cpu[i10]:.2f} x CPU (target <= 1.2)"
+        )
         samples = [10_000, 100_000] + ([] if opts.quick else [1_000_000])
         runs = [
             measure(

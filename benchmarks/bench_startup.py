@@ -17,7 +17,8 @@ the libraries of the floor come compiled.
 - floor of ``--help`` / ``--version``: ``python -c "import typer, rich"`` (they must import
   neither pydantic nor numpy nor the config models; checked here too);
 - ``dvatool modes`` of the shaft-line metro wheelset (no scipy: checked);
-- ``dvatool design configs/ltn_inrets_bench.toml --format json`` (issue 29: within 1.5x of the import floor);
+- ``dvatool design configs/ltn_inrets_bench.toml --format json`` (issue 29: within 1.5x of
+  the import floor);
 - ``dvatool sensitivity configs/ltn_inrets_bench.toml -p inertia --format json``;
 - the simulate kernel's warm start-up (import + first call on a tiny problem), wall time and
   peak memory over a bare ``python -c pass``: the C kernel (built at install) against

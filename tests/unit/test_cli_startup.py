@@ -7,6 +7,7 @@ every command.
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -82,3 +83,33 @@ def test_version_registers_no_command():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == f"dvatool {__import__('dvatool').__version__}"
     assert out.stderr.strip().splitlines()[-1] == "['dvatool.cli.common']"
+
+
+@pytest.mark.parametrize("argv", [["--help"], []])
+def test_root_help_lists_the_commands_as_the_whole_app_does(argv):
+    """``dvatool --help`` and a bare ``dvatool`` list stand-ins of the commands (no parameter
+    is built): the text and the exit code are those of the whole application."""
+    run = (
+        "import sys; sys.argv = ['dvatool', *sys.argv[1:]]\n"
+        "try:\n    {}\nexcept SystemExit as exc:\n    print('exit', exc.code, file=sys.stderr)"
+    )
+    env = {k: v for k, v in os.environ.items() if not k.startswith("_DVATOOL_COMPLETE")}
+    env["COLUMNS"] = "100"
+    got = [
+        subprocess.run(
+            [sys.executable, "-c", run.format(call), *argv],
+            capture_output=True,
+            text=True,
+            env=env,
+            check=False,
+        )
+        for call in (
+            "from dvatool.cli import main; main()",
+            "from dvatool.cli import make_app; make_app()(prog_name='dvatool')",
+        )
+    ]
+    assert got[0].stdout == got[1].stdout
+    assert got[0].stderr == got[1].stderr
+    assert got[0].stderr.strip().splitlines()[-1] == ("exit 0" if argv else "exit 2")
+    for name in COMMANDS:
+        assert f"  {name} " in got[0].stdout + got[0].stderr

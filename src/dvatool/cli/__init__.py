@@ -59,8 +59,26 @@ def _root(
     use_file_backend()
 
 
-def make_app(names: list[str] | None = None) -> typer.Typer:
-    """The ``dvatool`` application with the commands ``names`` (None: all of them)."""
+def _listed(name: str) -> Any:
+    """A stand-in for the command ``name`` in the root help's list: its name and docstring
+    (all that list shows), none of its parameters (typer would resolve every parameter's type
+    of all fifteen commands to print their one-line summaries)."""
+    command = getattr(importlib.import_module(f"dvatool.cli.{COMMANDS[name]}"), name)
+
+    def listed() -> None:  # pragma: no cover - only listed, never run
+        raise AssertionError(f"{name} is only listed in the help")
+
+    listed.__name__ = listed.__qualname__ = name
+    listed.__doc__ = command.__doc__
+    return listed
+
+
+def make_app(names: list[str] | None = None, *, listing: bool = False) -> typer.Typer:
+    """The ``dvatool`` application with the commands ``names`` (None: all of them).
+
+    ``listing``: the commands only as the root help lists them (:func:`_listed`), for
+    ``dvatool --help`` and a bare ``dvatool``: the same text, without building the commands.
+    """
     app = typer.Typer(
         name="dvatool",
         help=HELP,
@@ -71,6 +89,9 @@ def make_app(names: list[str] | None = None) -> typer.Typer:
     )
     app.callback()(_root)
     for name in COMMANDS if names is None else names:
+        if listing:
+            app.command()(_listed(name))
+            continue
         module = importlib.import_module(f"dvatool.cli.{COMMANDS[name]}")
         app.command()(getattr(module, name))
     return app
@@ -105,4 +126,6 @@ def main() -> None:
         names: list[str] | None = []
     else:
         names = None if command is None else [command]
-    make_app(names)(prog_name="dvatool")
+    completing = any(k.startswith("_DVATOOL_COMPLETE") for k in os.environ)
+    listing = argv in ([], ["--help"]) and not completing  # the root help: the list only
+    make_app(names, listing=listing)(prog_name="dvatool")
