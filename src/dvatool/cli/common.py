@@ -37,6 +37,12 @@ def stderr_console() -> Console:
     return Console(stderr=True, highlight=False, soft_wrap=True)
 
 
+def __getattr__(name: str) -> Any:
+    if name == "stderr":  # the name of the console before it was made on first use
+        return stderr_console()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 class PlotFormat(StrEnum):
     png = "png"
     svg = "svg"
