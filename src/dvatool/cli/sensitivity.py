@@ -22,7 +22,7 @@ from dvatool.cli.common import (
     load_or_exit,
     output,
     run_or_exit,
-    stderr,
+    stderr_console,
     write_files,
 )
 from dvatool.io.render import OutputFormat
@@ -42,7 +42,7 @@ class _ProgressBar:
         self.label = label
         self.done = 0
         self.start = time.perf_counter()
-        self.enabled = stderr.is_terminal
+        self.enabled = stderr_console().is_terminal
         self.bar = None
         self.task = None
         self.lock = threading.Lock()
@@ -59,7 +59,7 @@ class _ProgressBar:
                     return
                 from rich.progress import Progress
 
-                self.bar = Progress(console=stderr, transient=True)
+                self.bar = Progress(console=stderr_console(), transient=True)
                 self.bar.start()
                 self.task = self.bar.add_task(self.label, total=self.total)
             self.bar.update(self.task, completed=self.done)
@@ -163,8 +163,6 @@ def sensitivity(
     Both metrics: the band-peak attenuation (physics.md §2) and the attenuation at the
     resonance frequency of the wheelset without absorber (seed Figure 8).
     """
-    from dvatool.io.files import OutputOptions
-    from dvatool.sensitivity.outputs import outputs
     from dvatool.sensitivity.report import MonteCarloReport, SweepReport
     from dvatool.sensitivity.run import default_workers
 
@@ -185,7 +183,10 @@ def sensitivity(
         scatter = spec.scatter if spec else None
         result = _monte_carlo(studies, scatter, monte_carlo, seed, threshold_db, workers, name)
         report = MonteCarloReport(result, console=format is OutputFormat.table)
-    if out is not None:
+    if out is not None:  # the file writers (and matplotlib) only when files are asked for
+        from dvatool.io.files import OutputOptions
+        from dvatool.sensitivity.outputs import outputs
+
         write_files(out, outputs(result, OutputOptions(plot_format=plot_format.value)))
     output(report, format, config=config)
     if monte_carlo is not None:
