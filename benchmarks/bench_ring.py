@@ -4,7 +4,8 @@ search (a dense grid over the ring geometry, each ring swept over a dense temper
 library-wide material selection; a Monte Carlo of a realised ring on a 31-mode shaft line against
 that config's ``dvatool design`` (issue 29: <= 8 x) and against the ring's dense-grid band peak.
 
-Run: python benchmarks/bench_ring.py [--quick] [--mc-only]. BLAS threads are pinned to 1.
+Run: python benchmarks/bench_ring.py [--quick] [--mc-only] [--no-cli] (--no-cli: the Monte
+Carlo in process only, not the whole commands). BLAS threads are pinned to 1.
 Timings on a shared machine are noisy (other jobs use the same cores): read the ratio, not the
 absolute times. Targets (docs/ring.md): one worst-case ring < 3 s, a library-wide selection
 < 20 s, the brute force's worst case to 0.05 dB and >= 10x slower.
@@ -17,6 +18,10 @@ import os
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+import resource
+import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -62,9 +67,7 @@ def best_of(fun, repeat=5):
 
 
 def main() -> None:
-    import sys
-
-    ring_monte_carlo()
+    ring_monte_carlo(3 if "--quick" in sys.argv else 5)
     if "--mc-only" in sys.argv:
         return
     from dvatool.ring.receptance import receptance_with_rings
@@ -123,8 +126,6 @@ def dense_minimum(result, design, temperatures: int = 201) -> float:
 
 
 def worst_case_against_brute_force(config, library, result, t_run) -> None:
-    import sys
-
     points = 60 if "--quick" in sys.argv else 400
     d = result.designs[0]
     t_brute, brute = best_of(lambda: brute_force(result, d, library, points, 201), repeat=1)
@@ -156,20 +157,47 @@ def selection(config) -> None:
     )
 
 
-def shaft_line_31():
+def shaft_line_31_raw() -> dict:
     """configs/metro_wheelset_ring.toml with 15 elements per shaft (31 nodes, 31 modes) and A1's
-    ring of natural-rubber-50 (the elastomer its "auto" chooses), worst-case tuned."""
+    ring of natural-rubber-50 (the elastomer its "auto" chooses), worst-case tuned, with the
+    Monte Carlo's scatter as ``[sensitivity]`` (what ``dvatool sensitivity --monte-carlo``
+    reads): ring temperature uniform -25..45 degC, ring stiffness +-10 %, host f_1 2 % normal."""
     raw = load_config(METRO).model_dump(exclude_none=True)
     for shaft in raw["wheelset"]["shafts"]:
         shaft["elements"] = 15
     raw["absorbers"][0]["ring"]["material"] = "natural-rubber-50"
-    return parse_config(raw)
+    raw["sensitivity"] = {
+        "samples": MC_SAMPLES,
+        "seed": 1,
+        "scatter": {
+            "temperature": {"uniform": [-25.0, 45.0]},
+            "stiffness": {"uniform": 0.1},
+            "frequency": {"normal": 0.02},
+        },
+    }
+    return raw
 
 
-def ring_monte_carlo() -> None:
+def shaft_line_31():
+    """The config of :func:`shaft_line_31_raw`."""
+    return parse_config(shaft_line_31_raw())
+
+
+def timed(fun):
+    """(CPU seconds, wall seconds, value) of ``fun()``; CPU is this process' (every thread)."""
+    c0, w0 = time.process_time(), time.perf_counter()
+    value = fun()
+    return time.process_time() - c0, time.perf_counter() - w0, value
+
+
+def ring_monte_carlo(repeat: int = 5) -> None:
     """20,000 scattered wheelsets (ring temperature uniform -25..45 degC, ring stiffness +-10 %,
-    host f_1 2 % normal) of the realised ring, against ``dvatool design`` of the same config
-    (run_design, best of 3) and, on 40 of the designs, against the dense-grid band peak of
+    host f_1 2 % normal) of the realised ring, against ``dvatool design`` of the same config:
+    in process (:func:`dvatool.design.run.run_design` and the Monte Carlo's sampling loop,
+    :func:`dvatool.sensitivity.run.monte_carlo` on one worker, interleaved ``repeat`` times),
+    and end to end (the whole commands ``dvatool design FILE -f json`` and ``dvatool
+    sensitivity FILE --monte-carlo 20000 -f json``, ring sizing included, in fresh processes,
+    alternating); then, on 40 of the designs, against the dense-grid band peak of
     :func:`dvatool.ring.receptance.band_peaks` (the ``dvatool ring`` definition)."""
     from dvatool.design.run import run_design
     from dvatool.ring.receptance import band_peaks
@@ -178,27 +206,39 @@ def ring_monte_carlo() -> None:
 
     config = shaft_line_31()
     library = material_library(config)
-    t_design, design = best_of(lambda: run_design(config), repeat=3)
+    design = run_design(config)
     rings = run_rings(config, library, "metro31")
     study, _ = se.ring_study(config, library, rings=rings)
-    dists = [
-        se.distribution(se.parameter("temperature"), uniform=[-25.0, 45.0]),
-        se.distribution(se.parameter("stiffness"), uniform=0.1),
-        se.distribution(se.parameter("frequency"), normal=0.02),
-    ]
+    dists = se.scatter_distributions(config.sensitivity.scatter)
     sr.monte_carlo(study, dists, 2000, seed=3, workers=1)  # warm-up
-    mc = sr.monte_carlo(study, dists, MC_SAMPLES, seed=1, workers=1)
+    rows_d, rows_mc = [], []
+    for _ in range(repeat):
+        rows_d.append(timed(lambda: run_design(config))[:2])
+        c, w, mc = timed(lambda: sr.monte_carlo(study, dists, MC_SAMPLES, seed=1, workers=1))
+        rows_mc.append((c, w))
+    d, m = np.array(rows_d), np.array(rows_mc)
     print(
         f"Monte Carlo of the realised ring A1 ({rings.designs[0].material}) on a "
-        f"{design.model.n_modes}-mode shaft line, load average {os.getloadavg()[0]:.2f}"
+        f"{design.model.n_modes}-mode shaft line, load average {os.getloadavg()[0]:.2f} on "
+        f"{os.cpu_count()} cores; in process, {repeat} interleaved runs, median (min)"
     )
-    print(f"  dvatool design (run_design): {t_design:6.3f} s")
     print(
-        f"  {mc.samples:,d}-sample Monte Carlo (1 worker): {mc.seconds:6.2f} s = "
-        f"{mc.samples / mc.seconds:,.0f} designs/s (eigenvalue fallback for "
+        f"  dvatool design (run_design):  CPU {np.median(d[:, 0]):6.3f} ({d[:, 0].min():.3f}) s,"
+        f" wall {np.median(d[:, 1]):6.3f} ({d[:, 1].min():.3f}) s"
+    )
+    print(
+        f"  {mc.samples:,d}-sample Monte Carlo (1 worker): CPU {np.median(m[:, 0]):6.3f} "
+        f"({m[:, 0].min():.3f}) s, wall {np.median(m[:, 1]):6.3f} ({m[:, 1].min():.3f}) s = "
+        f"{mc.samples / m[:, 0].min():,.0f} designs per CPU second (eigenvalue fallback for "
         f"{mc.metrics.exact_poles} designs)"
     )
-    print(f"  ratio Monte Carlo / design: {mc.seconds / t_design:.1f} x (issue 29 target <= 8 x)")
+    print(
+        f"  ratio Monte Carlo / design (issue 29 target <= 8 x): CPU "
+        f"{np.median(m[:, 0] / d[:, 0]):.1f} x (of the minima {m[:, 0].min() / d[:, 0].min():.1f}"
+        f" x), wall {np.median(m[:, 1] / d[:, 1]):.1f} x ({m[:, 1].min() / d[:, 1].min():.1f} x)"
+    )
+    if "--no-cli" not in sys.argv:
+        end_to_end(max(2, repeat - 2))
     # reference: designs at scattered temperatures through the ring's own dense-grid band peak
     # (the dvatool ring definition), one at a time
     n = 40
@@ -216,6 +256,50 @@ def ring_monte_carlo() -> None:
     print(
         f"  dense-grid band peak (ring.receptance.band_peaks), {n} temperatures one by one: "
         f"{n / t_loop:,.1f} designs/s; max |difference| {np.max(np.abs(fast - slow)):.1e} dB"
+    )
+
+
+def command(args: list[str]) -> tuple[float, float]:
+    """(CPU [s] of the child, every thread, user + system; wall [s]) of ``dvatool ARGS`` in a
+    fresh process."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    out = subprocess.run(
+        [sys.executable, "-m", "dvatool", *args], capture_output=True, text=True, check=False
+    )
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if out.returncode not in (0, 1):
+        raise RuntimeError(f"dvatool {' '.join(args)} failed:\n{out.stderr}")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return cpu, wall
+
+
+def end_to_end(repeat: int) -> None:
+    """The whole commands on the 31-mode config written to a file, alternating."""
+    import tomli_w
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "metro31_ring.toml"
+        path.write_text(tomli_w.dumps(shaft_line_31_raw()))
+        design = ["design", str(path), "-f", "json"]
+        mc = ["sensitivity", str(path), "--monte-carlo", str(MC_SAMPLES), "--seed", "1"]
+        command(design)  # warm-up (bytecode, file cache)
+        rows = np.array([(*command(design), *command([*mc, "-f", "json"])) for _ in range(repeat)])
+    cd, wd, cm, wm = rows.T
+    print(f"  end to end, whole commands, {repeat} alternating runs, median (min):")
+    print(
+        f"    dvatool design FILE -f json: CPU {np.median(cd):.2f} ({cd.min():.2f}) s, wall "
+        f"{np.median(wd):.2f} ({wd.min():.2f}) s"
+    )
+    print(
+        f"    dvatool sensitivity FILE --monte-carlo {MC_SAMPLES} -f json (ring sizing "
+        f"included, default workers): CPU {np.median(cm):.2f} ({cm.min():.2f}) s, wall "
+        f"{np.median(wm):.2f} ({wm.min():.2f}) s"
+    )
+    print(
+        f"    ratio: CPU {np.median(cm / cd):.1f} x ({cm.min() / cd.min():.1f} x), wall "
+        f"{np.median(wm / wd):.1f} x ({wm.min() / wd.min():.1f} x)"
     )
 
 
