@@ -13,6 +13,7 @@ batch (the sensitivity studies).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +25,53 @@ from dvatool.model.complexmath import complex_of_parts
 from dvatool.model.receptance import Spring
 from dvatool.model.wheelset import TWO_PI
 from dvatool.ring.geometry import RingGeometry
+
+LN10 = math.log(10.0)
+
+
+def modulus_parts(
+    material: Material, omega: np.ndarray | float, temperature: np.ndarray | float
+) -> tuple[np.ndarray, np.ndarray]:
+    """(G'(f, T), G''(f, T)) of ``material`` at ``omega`` [rad/s] and ``temperature`` [degC],
+    broadcast against each other. [Pa]
+
+    The values of :meth:`dvatool.materials.models.Material.complex_modulus` (to round-off,
+    ~1e-15 relative), computed for a fractional Zener elastomer (Eq. 9 of Pritz 1996,
+    :func:`dvatool.materials.models.fractional_zener_modulus`) in real arithmetic, several
+    times faster than numpy's complex power: with the reduced frequency ``omega a_T``,
+    ``x = (j omega a_T tau)^alpha = r (cos(alpha pi/2) + j sin(alpha pi/2))``,
+    ``r = exp(alpha (ln omega + ln a_T + ln tau))``, and
+    ``G* = (G_0 + G_inf x) / (1 + x)`` is
+    ``G' = (G_0 (1 + x') + G_inf (x' (1 + x') + x''^2)) / |1 + x|^2``,
+    ``G'' = (G_inf - G_0) x'' / |1 + x|^2``. Other models, and points where that form cannot
+    be used (omega <= 0, or an overflow), take ``complex_modulus``.
+    """
+    fz = material.spec.fractional_zener
+    w = np.asarray(omega, dtype=float)
+    if fz is not None and np.all(w > 0.0):
+        alpha = float(fz.order)
+        ln_shift = LN10 * material.log_shift(temperature) + math.log(fz.relaxation_time)
+        r = np.exp(alpha * (np.log(w) + ln_shift))
+        xr = r * math.cos(0.5 * math.pi * alpha)
+        xi = r * math.sin(0.5 * math.pi * alpha)
+        one = 1.0 + xr
+        inv = 1.0 / (one * one + xi * xi)
+        g0, g_inf = float(fz.relaxed_modulus), float(fz.unrelaxed_modulus)
+        storage = (g0 * one + g_inf * (xr * one + xi * xi)) * inv
+        loss = ((g_inf - g0) * xi) * inv
+        # not finite only when r overflows (a shift a_T far beyond any use)
+        if np.isfinite(np.sum(storage) + np.sum(loss)):
+            return storage, loss
+    g = material.complex_modulus(w / TWO_PI, temperature)
+    return np.real(g), np.imag(g)
+
+
+def complex_modulus(
+    material: Material, omega: np.ndarray | float, temperature: np.ndarray | float
+) -> np.ndarray:
+    """G*(f, T) at ``omega`` [rad/s] and ``temperature`` [degC] from :func:`modulus_parts`.
+    [Pa]"""
+    return complex_of_parts(*modulus_parts(material, omega, temperature))
 
 
 @dataclass(frozen=True)
@@ -71,7 +119,7 @@ def material_spring(material: Material, temperature: float) -> MaterialSpring:
     """The layer's spring ``k*(omega) = g G*(f, T)`` as a material spring of scale g [m^3]
     (physics.md §3), at ``temperature`` [degC]."""
     t = float(temperature)
-    return MaterialSpring(lambda w, g: g * material.complex_modulus(w / TWO_PI, t), "viscoelastic")
+    return MaterialSpring(lambda w, g: g * complex_modulus(material, w, t), "viscoelastic")
 
 
 def tuned_frequency_hz(
@@ -83,27 +131,52 @@ def tuned_frequency_hz(
 
 
 def tuned_frequencies_hz(
-    geometry_factor_m3: float,
-    inertia: float,
+    geometry_factor_m3: np.ndarray | float,
+    inertia: np.ndarray | float,
     material: Material,
     temperatures: np.ndarray,
     *,
     iterations: int = 64,
 ) -> np.ndarray:
-    """:func:`tuned_frequency_hz` at every temperature [degC] at once: bisection on log f over
+    """:func:`tuned_frequency_hz` at every temperature [degC] (and geometry factor [m^3] and
+    inertia [kg m^2], broadcast against the temperatures) at once: bisection on log f over
     1 mHz - 10 MHz of ``log(g G'(f, T)) - log(J (2 pi f)^2)`` (decreasing in f: G' grows
     slower than f^2), ``iterations`` halvings (64: the bracket below the float spacing of
-    log f). [Hz]"""
+    log f). Elementwise: each value is the one a call for that element alone gives. [Hz]"""
     t = np.asarray(temperatures, dtype=float)
-    lo = np.full(t.shape, np.log(1e-3))
-    hi = np.full(t.shape, np.log(1e7))
+    shape = np.broadcast_shapes(t.shape, np.shape(geometry_factor_m3), np.shape(inertia))
+    storage = _storage_of_log_omega(material, t)
+    log_g = np.log(geometry_factor_m3)
+    log_j = np.log(inertia)
+    lo = np.full(shape, np.log(1e-3))
+    hi = np.full(shape, np.log(1e7))
     for _ in range(iterations):
         mid = 0.5 * (lo + hi)
-        f = np.exp(mid)
-        g = np.log(geometry_factor_m3 * material.storage_modulus(f, t))
-        above = g > np.log(inertia * (TWO_PI * f) ** 2)
+        u = mid + np.log(TWO_PI)  # ln omega
+        above = log_g + np.log(storage(u)) > log_j + 2.0 * u
         lo, hi = np.where(above, mid, lo), np.where(above, hi, mid)
     return np.exp(0.5 * (lo + hi))
+
+
+def _storage_of_log_omega(material: Material, temperature: np.ndarray):
+    """``u -> G'(e^u / 2 pi, T)`` [Pa] at the fixed ``temperature`` [degC], u = ln omega; for a
+    fractional Zener elastomer the temperature's part of :func:`modulus_parts` (the shift)
+    computed once."""
+    fz = material.spec.fractional_zener
+    if fz is None:
+        return lambda u: modulus_parts(material, np.exp(u), temperature)[0]
+    alpha = float(fz.order)
+    beta = alpha * (np.log(10.0) * material.log_shift(temperature) + np.log(fz.relaxation_time))
+    c, s = np.cos(0.5 * np.pi * alpha), np.sin(0.5 * np.pi * alpha)
+    g0, g_inf = float(fz.relaxed_modulus), float(fz.unrelaxed_modulus)
+
+    def storage(u: np.ndarray) -> np.ndarray:
+        r = np.exp(alpha * u + beta)
+        xr, xi = r * c, r * s
+        one = 1.0 + xr
+        return (g0 * one + g_inf * (xr * one + xi * xi)) / (one * one + xi * xi)
+
+    return storage
 
 
 @dataclass(frozen=True)
@@ -179,8 +252,8 @@ class RingSpring:
         self, omega: np.ndarray, temperature: np.ndarray | float
     ) -> tuple[np.ndarray, np.ndarray]:
         """(G' / G'_0, G'' / G''_0) at ``omega`` [rad/s] and ``temperature`` [degC]."""
-        g = self.material.complex_modulus(omega / (2.0 * np.pi), temperature)
-        return g.real / self.storage0, g.imag / self.loss0
+        storage, loss = modulus_parts(self.material, omega, temperature)
+        return storage / self.storage0, loss / self.loss0
 
     def spring(
         self,

@@ -8,20 +8,15 @@ the worst-case search and the sensitivity studies' checks.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 from dvatool.design.absorber import rolling_receptance_with
-from dvatool.model.peaks import (
-    band_edges,
-    golden_section_max,
-    grid_points,
-    smallest_damping_ratio,
-)
+from dvatool.model.peaks import band_edges, grid_points, smallest_damping_ratio
 from dvatool.model.receptance import Spring
-from dvatool.model.wheelset import TWO_PI, TorsionModel
-from dvatool.ring.mounted import Mounted
+from dvatool.model.wheelset import TorsionModel
+from dvatool.ring.mounted import Mounted, complex_modulus, tuned_frequencies_hz
 
 
 def receptance_with_rings(
@@ -46,6 +41,47 @@ def receptance_with_rings(
     )
 
 
+ZOOM_REFINE_POINTS = 15  # points per bracket and call of the peak refinement (zoom_max)
+
+
+def zoom_max(
+    magnitude: Callable[[np.ndarray], np.ndarray],
+    lo: np.ndarray,
+    hi: np.ndarray,
+    *,
+    xtol: float = 1e-11,
+    points: int = ZOOM_REFINE_POINTS,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Maximise a unimodal function on many brackets [lo_i, hi_i] at once by zooming grids.
+
+    Each call of ``magnitude`` evaluates ``points`` evenly spaced interior points of every
+    bracket (``omega`` (n_brackets * points,), bracket-major; the abscissa is log omega, so
+    ``xtol`` is a relative frequency tolerance [-]); each bracket is narrowed to the
+    neighbours of its best point, by (points + 1) / 2 per call, until every bracket is
+    narrower than ``xtol``. The maximum golden-section search finds (the same tolerance) in
+    about a quarter of the calls: a refinement costs per call, not per point.
+
+    Returns the abscissae and values of the best points evaluated (arrays like ``lo``).
+    """
+    a, b = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    n = a.size
+    best_x, best_v = 0.5 * (a + b), np.full(n, -np.inf)
+    frac = np.arange(1, points + 1) / (points + 1)
+    rows = np.arange(n)
+    while True:
+        xs = a[:, None] + (b - a)[:, None] * frac
+        v = np.asarray(magnitude(np.exp(xs.ravel())), dtype=float).reshape(n, points)
+        k = np.argmax(v, axis=1)
+        top = v[rows, k]
+        better = top > best_v
+        best_x = np.where(better, xs[rows, k], best_x)
+        best_v = np.where(better, top, best_v)
+        a = np.where(k > 0, xs[rows, np.maximum(k - 1, 0)], a)
+        b = np.where(k < points - 1, xs[rows, np.minimum(k + 1, points - 1)], b)
+        if not n or float(np.max(b - a)) < xtol:
+            return best_x, best_v
+
+
 def _receptance_at(
     model: TorsionModel,
     omega: np.ndarray,
@@ -63,7 +99,7 @@ def _receptance_at(
         if m.material is None:
             return None
         material = m.material
-        return lambda w: g * material.complex_modulus(w / TWO_PI, temperature)
+        return lambda w: g * complex_modulus(material, w, temperature)
 
     r = rolling_receptance_with(
         model,
@@ -90,7 +126,7 @@ def band_peaks(
     :func:`dvatool.model.peaks.band_peaks`' resonance peak for all temperatures at once: one log
     grid (spaced by the smallest damping ratio present at any of the temperatures) evaluated for
     every temperature in one call; every interior local maximum within ``refine_within_db`` of
-    its row's largest interior one refined by one vectorised golden-section search; the largest
+    its row's largest interior one refined by one vectorised search (:func:`zoom_max`); the largest
     kept, a band edge only for a row with no interior maximum.
 
     Parameters
@@ -123,7 +159,7 @@ def band_peaks_many(
     """:func:`band_peaks` of several sets of absorbers at every temperature, vectorised over
     both: the sets differ only in their rings' geometry factors g (the same absorbers, inertias
     and materials: the candidates of a worst-case search). Sets whose smallest damping ratio
-    gives the same grid are evaluated together (one grid and one golden-section search for
+    gives the same grid are evaluated together (one grid and one refinement for
     all their rows), so each set's peaks are exactly those of :func:`band_peaks` alone.
 
     Returns
@@ -136,14 +172,8 @@ def band_peaks_many(
     # all of them at once)
     unique = np.unique(temps)
     sizes = [
-        grid_points(
-            lo,
-            hi,
-            smallest_damping_ratio(
-                model, [z for m in mounted for z in m.equivalent_damping_ratios(unique)]
-            ),
-        )
-        for mounted in variants
+        grid_points(lo, hi, smallest_damping_ratio(model, ratios))
+        for ratios in _damping_ratios(variants, unique)
     ]
     omega = np.empty((len(variants), temps.size))
     peak = np.empty((len(variants), temps.size))
@@ -155,6 +185,36 @@ def band_peaks_many(
         )
         omega[idx], peak[idx] = w, p
     return omega, peak
+
+
+def _damping_ratios(variants: Sequence[Sequence[Mounted]], temps: np.ndarray) -> list[list[float]]:
+    """Every set's absorbers' equivalent damping ratios at every temperature [degC] [-]
+    (:meth:`~dvatool.ring.mounted.Mounted.equivalent_damping_ratios`); the rings at one
+    position of every set (the same elastomer and inertia, only g differs) tuned for all the
+    sets at once (:func:`~dvatool.ring.mounted.tuned_frequencies_hz`, elementwise the same
+    values)."""
+    if len({len(ms) for ms in variants}) > 1:
+        return [
+            [float(z) for m in ms for z in m.equivalent_damping_ratios(temps)] for ms in variants
+        ]
+    out: list[list[float]] = [[] for _ in variants]
+    for k in range(len(variants[0])):
+        column = [ms[k] for ms in variants]
+        first = column[0]
+        material = first.material
+        if (
+            len(column) > 1
+            and material is not None
+            and all(m.material is material and m.inertia == first.inertia for m in column)
+        ):
+            g = np.array([m.geometry_factor for m in column])[:, None]
+            f = tuned_frequencies_hz(g, first.inertia, material, temps[None, :])
+            z = 0.5 * np.asarray(material.loss_factor(f, temps[None, :]), dtype=float)
+        else:
+            z = np.array([m.equivalent_damping_ratios(temps) for m in column])
+        for v in range(len(variants)):
+            out[v].extend(float(x) for x in z[v])
+    return out
 
 
 def _peaks_on_grid(
@@ -197,14 +257,15 @@ def _peaks_on_grid(
     rows, cols = np.nonzero(inner)
     cols = cols + 1
     if rows.size:
-        t_rows = row_temps[rows]
-        g_rows = [g[rows] for g in row_g]
-        xs, vs = golden_section_max(
+        # every bracket's points side by side: (bracket, point), bracket-major
+        t_rows = np.repeat(row_temps[rows], ZOOM_REFINE_POINTS)
+        g_rows = [np.repeat(g[rows], ZOOM_REFINE_POINTS) for g in row_g]
+        xs, vs = zoom_max(
             lambda w: _receptance_at(model, w, station, base, t_rows, g_rows),
             x[cols - 1],
             x[cols + 1],
         )
-        # golden section returns the better of its last two points: never below the grid value
+        # the zoom returns the best point it evaluated: never below the grid value
         grid_v = v[rows, cols]
         xs = np.where(vs > grid_v, xs, x[cols])
         vs = np.maximum(vs, grid_v)

@@ -231,9 +231,10 @@ def continuous_worst(
     """Smallest attenuation over the continuous ``bounds``, refined from ``samples``.
 
     Each sampled local minimum within ``within_db`` of the smallest is refined by zooming
-    grids: ``ZOOM_POINTS`` temperatures between its neighbouring samples (one vectorised
-    call), the bracket narrowed to the neighbours of the smallest, until it is narrower than
-    ``WORST_XTOL``; a minimum at an end of the range is refined the same way.
+    grids: ``ZOOM_POINTS`` temperatures between its neighbouring samples, the bracket
+    narrowed to the neighbours of the smallest, until it is narrower than ``WORST_XTOL``; a
+    minimum at an end of the range is refined the same way. The grids of every minimum are
+    evaluated together (one vectorised call of ``sampled`` per zoom level).
 
     Parameters
     ----------
@@ -253,18 +254,29 @@ def continuous_worst(
     n = t.size
     padded = np.concatenate([[np.inf], v, [np.inf]])
     local = [i for i in range(n) if padded[i + 1] <= padded[i] and padded[i + 1] <= padded[i + 2]]
+    # the zooming grids of every minimum that may be refined are evaluated together, one call
+    # per level (each bracket's grids depend on its own values only) ...
+    chosen = [i for i in local if v[i] <= worst.attenuation_db + within_db]
+    bracket = {i: (float(t[max(i - 1, 0)]), float(t[min(i + 1, n - 1)])) for i in chosen}
+    levels: dict[int, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {i: [] for i in chosen}
+    while active := [i for i in chosen if bracket[i][1] - bracket[i][0] > WORST_XTOL]:
+        grids = [np.linspace(*bracket[i], ZOOM_POINTS) for i in active]
+        gv, gs = sampled(np.concatenate(grids))
+        for j, (i, grid) in enumerate(zip(active, grids, strict=True)):
+            values = gv[j * ZOOM_POINTS : (j + 1) * ZOOM_POINTS]
+            levels[i].append((grid, values, gs[j * ZOOM_POINTS : (j + 1) * ZOOM_POINTS]))
+            k = int(np.argmin(values))
+            bracket[i] = (float(grid[max(k - 1, 0)]), float(grid[min(k + 1, grid.size - 1)]))
+    # ... and taken one minimum after the other: a minimum above the smallest found so far
+    # (+ within_db) is not refined
     for i in local:
         if v[i] > worst.attenuation_db + within_db:
             continue
-        a, b = float(t[max(i - 1, 0)]), float(t[min(i + 1, n - 1)])
-        while b - a > WORST_XTOL:
-            grid = np.linspace(a, b, ZOOM_POINTS)
-            gv, gs = sampled(grid)
+        for grid, gv, gs in levels[i]:
             evaluations += grid.size
             k = int(np.argmin(gv))
             if gv[k] < worst.attenuation_db:
                 worst = WorstCase(float(gv[k]), float(grid[k]), float(gs[k]))
-            a, b = float(grid[max(k - 1, 0)]), float(grid[min(k + 1, grid.size - 1)])
     return replace(worst, evaluations=evaluations)
 
 

@@ -20,7 +20,7 @@ from dvatool.design.absorber import Absorber, absorber_arrays
 from dvatool.model.design_batch import DesignBatch, PeakSystem, note_varying, varying_columns
 from dvatool.model.fastpeak import PoleSeeds, pole_seeds
 from dvatool.model.wheelset import TWO_PI, TorsionModel
-from dvatool.ring.mounted import RingSpring
+from dvatool.ring.mounted import RingSpring, modulus_parts
 
 TRUNCATE_SIGMA = 4.0  # normal scatter is truncated at +-4 sigma
 
@@ -233,13 +233,10 @@ def ring_study(
     springs: list[RingSpring | None] = [None] * len(absorbers)
     for d in rings.designs:
         absorbers[d.index] = d.absorber
-        g = d.ring.material.complex_modulus(d.tuned_frequency_hz, rings.temperature)
-        springs[d.index] = RingSpring(
-            d.ring.material,
-            TWO_PI * d.tuned_frequency_hz,
-            float(np.real(g)),
-            float(np.imag(g)),
-        )
+        w_a = TWO_PI * d.tuned_frequency_hz
+        # G*(f_a, T_0) as the spring evaluates it: k*(omega_a, T_0) is the nominal k_a, c_a
+        storage, loss = modulus_parts(d.ring.material, w_a, rings.temperature)
+        springs[d.index] = RingSpring(d.ring.material, w_a, float(storage), float(loss))
     names = ", ".join(rings.mounted[d.index].absorber.name for d in rings.designs)
     note = (
         f"realised ring(s) {names} (sized by dvatool ring, not the equal-peak design): spring "
