@@ -147,3 +147,33 @@ def test_a_ring_split_in_two_halves_is_the_same_absorber(bench):
             smallest_width(d.ring.inertia, d.ring.geometry.geometry_factor, 7850.0, CONS),
             rel=1e-9,
         )
+
+
+def test_two_stations_worst_case_is_the_worst_of_both():
+    """With response_station = [wheel_right, wheel_left] (A1's ring at the left wheel, so the
+    stations see it differently) the worst-case search, its reported worst case and the
+    temperature sweep all take the worst of both stations: the worst case is the 201-point
+    dense minimum over both (0.05 dB) and never above the sweep's smallest value (it was
+    0.27 dB above it when the search looked at the first station only)."""
+    from dvatool.ring.receptance import band_peaks
+
+    raw = read_toml(RING)
+    raw["wheelset"]["response_station"] = ["wheel_right", "wheel_left"]
+    config = parse_config(raw)
+    result = run_rings(config, material_library(config), "two-stations")
+    d = result.designs[0]
+    lo, hi = d.spec.temperature_range
+    temps = np.linspace(lo, hi, 201)
+    per_station = {}
+    for s in ("wheel_right", "wheel_left"):
+        p0 = band_peaks(result.model, s, 1, (), [d.spec.temperature])[1][0]
+        p1 = band_peaks(result.model, s, 1, result.mounted, temps)[1]
+        per_station[s] = 20 * np.log10(p0 / p1)
+    # the stations differ (by more than 0.3 dB at the design temperature)
+    at_20 = [float(np.interp(d.spec.temperature, temps, a)) for a in per_station.values()]
+    assert abs(at_20[0] - at_20[1]) > 0.3
+    dense = min(float(a.min()) for a in per_station.values())
+    worst = d.worst_case.attenuation_db
+    assert worst <= dense + 1e-9
+    assert worst >= dense - 0.05
+    assert worst <= min(p.attenuation_db for p in d.sweep) + 1e-9

@@ -65,7 +65,7 @@ REALISED_TOLERANCE = 0.005  # relative: a ring off its target J_a or tuning by m
 
 def _tuning(
     model: TorsionModel,
-    station: str,
+    station: str | Sequence[str],
     ideal: Absorber,
     inertia: float,
     spec: RingSpec,
@@ -73,7 +73,8 @@ def _tuning(
     others: list[Mounted],
 ) -> tuple[float, float]:
     """Geometry factor g [m^3] and tuned frequency [Hz] for an absorber of ``inertia``: the
-    equal-peak k_a at its tuning, or the material-constrained optimum started from there."""
+    equal-peak k_a at its tuning, or the material-constrained optimum started from there (at
+    the worst of the response stations ``station``)."""
     k = model.mode_position(ideal.mode)
     _, k_ep, c_ep = equal_peak_design(
         ideal.effective_inertia, model.frequencies_hz[k], inertia / ideal.effective_inertia
@@ -121,7 +122,7 @@ def _shortfall(sizing: Sizing, ring: Ring, inertia: float, g_target: float) -> S
 
 def _design_temperature_ring(
     model: TorsionModel,
-    station: str,
+    station: str | Sequence[str],
     spec: RingSpec,
     ideal: Absorber,
     material: Material,
@@ -327,7 +328,7 @@ class _Built:
 
 def _design_candidate(
     model: TorsionModel,
-    station: str,
+    station: str | Sequence[str],
     spec: RingSpec,
     ideal: Absorber,
     material: Material,
@@ -402,7 +403,7 @@ def run_rings(
     check_ring_materials(config, library, file)
     model = build_model(config) if model is None else model
     stations = response_stations(config)
-    station = stations[0]  # the rings are sized and swept over temperature at the first
+    station = stations[0]  # the result's station (the studies'); rings see every station
     ideal_absorbers, warnings = design_absorbers(config, model, file)
     ideal = evaluate(model, ideal_absorbers, stations, config.name or "")
     installed: list[list[Mounted]] = [[Mounted(a)] for a in ideal_absorbers]
@@ -423,7 +424,7 @@ def run_rings(
     ranked: dict[int, list[TuningSummary]] = {}
     for i, spec in specs:
         built[i], ranked[i] = _choose_ring(
-            model, station, spec, ideal_absorbers[i], installed, i, library, warnings
+            model, stations, spec, ideal_absorbers[i], installed, i, library, warnings
         )
         installed[i] = [p.ring.mounted(p.absorber) for p in built[i].parts]
     mounted = [m for ms in installed for m in ms]
@@ -462,7 +463,7 @@ def run_rings(
 
 def _choose_ring(
     model: TorsionModel,
-    station: str,
+    stations: Sequence[str],
     spec: RingSpec,
     a: Absorber,
     installed: list[list[Mounted]],
@@ -470,19 +471,22 @@ def _choose_ring(
     library: MaterialLibrary,
     warnings: list[str],
 ) -> tuple[_Built, list[TuningSummary]]:
-    """The ring(s) of absorber ``i`` with the others installed: every candidate material
-    designed and ranked (a selection), the best designed in full; warnings appended."""
+    """The ring(s) of absorber ``i`` with the others installed, judged at the worst of the
+    response ``stations``: every candidate material designed and ranked (a selection), the
+    best designed in full; warnings appended."""
     others = [m for j, ms in enumerate(installed) if j != i for m in ms]
     metal = library[spec.ring_material]
     problem = WorstCaseProblem(
         model,
-        station,
+        stations[0],
         a,
         others,
         spec.temperature_range,
         spec.temperature,
         spec.frequency_scatter,
+        stations=stations,
     )
+    station = _where(stations)
     names = _candidate_names(spec, library, a.name, warnings)
     selecting = spec.selecting
     candidates = [
@@ -529,9 +533,15 @@ def _choose_ring(
     return chosen, ranking
 
 
+def _where(stations: Sequence[str]) -> str | tuple[str, ...]:
+    """The ``station`` argument of the material-constrained optimisations: the one response
+    station, or all of them (the worst counts)."""
+    return stations[0] if len(stations) == 1 else tuple(stations)
+
+
 def _what_would_fit(
     model: TorsionModel,
-    station: str,
+    station: str | Sequence[str],
     spec: RingSpec,
     ideal: Absorber,
     material: Material,
@@ -638,7 +648,7 @@ def _ring_design(
             model,
             [m.absorber for m in everything],
             len(everything) - 1,
-            station,
+            _where(stations or (station,)),
             springs=[m.ring_spring(spec.temperature) for m in everything],
         )
     worst = b.summary.worst

@@ -73,19 +73,21 @@ PENALTY_DB = 200.0  # dB per max_width of excess width (N rings)
 class WorstCaseProblem:
     """The attenuation of ``mode`` by rings replacing one absorber, the others installed.
 
-    ``attenuation(parts, T)`` is the smallest over the host scalings of
-    ``20 log10(peak without / peak with)`` (:func:`dvatool.ring.mounted.band_peak`), every
+    ``attenuation(parts, T)`` is the smallest over the host scalings and the response stations
+    of ``20 log10(peak without / peak with)`` (:func:`dvatool.ring.mounted.band_peak`), every
     absorber installed, the rings' spring ``g G*(f, T)``.
 
     Parameters
     ----------
     model : the wheelset.
-    station : response station.
+    station : response station (the first of ``stations``).
     absorber : the absorber the rings realise (name, mode, station).
     others : every other absorber as installed (rings or constant springs).
     temperature_range : ``(T_low, T_high)`` [degC]; None: the design temperature only.
     design_temperature : [degC]
     frequency_scatter : delta of the host scatter [-] (0: none).
+    stations : every response station, the worst counts (``dvatool design``'s rule); empty:
+        ``station`` alone.
     """
 
     model: TorsionModel
@@ -95,28 +97,39 @@ class WorstCaseProblem:
     temperature_range: tuple[float, float] | None
     design_temperature: float
     frequency_scatter: float = 0.0
+    stations: Sequence[str] = ()
     evaluations: int = 0
-    _hosts: list[tuple[float, TorsionModel, float]] = field(default_factory=list, repr=False)
+    _hosts: list[tuple[float, TorsionModel, tuple[float, ...]]] = field(
+        default_factory=list, repr=False
+    )
 
     def __post_init__(self) -> None:
+        self.stations = tuple(self.stations) or (self.station,)
         scales = scatter_scales(self.frequency_scatter, SCATTER_POINTS)
         for s in scales:
             host = self.model if s == 1.0 else scaled_model(self.model, float(s))
-            p0 = band_peak(host, self.station, self.absorber.mode, (), self.design_temperature)[1]
-            self._hosts.append((float(s), host, p0))
-        self._nominal = band_peak(
-            self.model, self.station, self.absorber.mode, (), self.design_temperature
-        )[1]
+            self._hosts.append((float(s), host, self._peaks_without(host)))
+        self._nominal = self._peaks_without(self.model)
+
+    def _peaks_without(self, host: TorsionModel) -> tuple[float, ...]:
+        """The band peak without absorbers at every station [m/N] (design temperature)."""
+        return tuple(
+            band_peak(host, s, self.absorber.mode, (), self.design_temperature)[1]
+            for s in self.stations
+        )
 
     def nominal_attenuations(
         self, mounted: Sequence[Mounted], temperatures: Sequence[float]
     ) -> list[float]:
         """Attenuation [dB] on the nominal host at each of ``temperatures`` [degC] with
-        ``mounted`` (the others added)."""
+        ``mounted`` (the others added), at the worst station."""
         installed = [*self.others, *mounted]
-        p1 = band_peaks(self.model, self.station, self.absorber.mode, installed, temperatures)[1]
-        self.evaluations += len(temperatures)
-        return [float(x) for x in 20.0 * np.log10(self._nominal / p1)]
+        worst = np.full(len(temperatures), np.inf)
+        for s, p0 in zip(self.stations, self._nominal, strict=True):
+            p1 = band_peaks(self.model, s, self.absorber.mode, installed, temperatures)[1]
+            self.evaluations += len(temperatures)
+            worst = np.minimum(20.0 * np.log10(p0 / p1), worst)
+        return [float(x) for x in worst]
 
     def nominal_attenuation(self, mounted: Sequence[Mounted], temperature: float) -> float:
         """:meth:`nominal_attenuations` at one temperature [degC]."""
@@ -151,33 +164,36 @@ class WorstCaseProblem:
     def attenuations_with(
         self, mounted: Sequence[Mounted], temperatures: Sequence[float]
     ) -> tuple[np.ndarray, np.ndarray]:
-        """(attenuation [dB], host scale s [-]) of the worst host at each of ``temperatures``
-        [degC] (n_T,) with the absorbers ``mounted`` (the others added)."""
+        """(attenuation [dB], host scale s [-]) of the worst host and station at each of
+        ``temperatures`` [degC] (n_T,) with the absorbers ``mounted`` (the others added)."""
         installed = [*self.others, *mounted]
         temps = np.asarray(temperatures, dtype=float)
         worst, where = np.full(temps.size, np.inf), np.ones(temps.size)
-        for s, host, p0 in self._hosts:
-            p1 = band_peaks(host, self.station, self.absorber.mode, installed, temps)[1]
-            self.evaluations += temps.size
-            att = 20.0 * np.log10(p0 / p1)
-            where = np.where(att < worst, s, where)
-            worst = np.minimum(att, worst)
+        for s, host, p0s in self._hosts:
+            for station, p0 in zip(self.stations, p0s, strict=True):
+                p1 = band_peaks(host, station, self.absorber.mode, installed, temps)[1]
+                self.evaluations += temps.size
+                att = 20.0 * np.log10(p0 / p1)
+                where = np.where(att < worst, s, where)
+                worst = np.minimum(att, worst)
         return worst, where
 
     def attenuations_many(
         self, sets: Sequence[Sequence[Mounted]], temperatures: Sequence[float]
     ) -> np.ndarray:
-        """Worst-host attenuation [dB] (n_sets, n_T) of several sets of absorbers that differ
-        only in their rings' geometry factors, at each of ``temperatures`` [degC], all in one
-        vectorised band-peak search per host (:func:`dvatool.ring.receptance.band_peaks_many`;
-        each value exactly :meth:`attenuations_with`'s)."""
+        """Worst-host, worst-station attenuation [dB] (n_sets, n_T) of several sets of absorbers
+        that differ only in their rings' geometry factors, at each of ``temperatures`` [degC],
+        all in one vectorised band-peak search per host and station
+        (:func:`dvatool.ring.receptance.band_peaks_many`; each value exactly
+        :meth:`attenuations_with`'s)."""
         temps = np.asarray(temperatures, dtype=float)
         installed = [[*self.others, *ms] for ms in sets]
         worst = np.full((len(sets), temps.size), np.inf)
-        for _, host, p0 in self._hosts:
-            p1 = band_peaks_many(host, self.station, self.absorber.mode, installed, temps)[1]
-            self.evaluations += p1.size
-            worst = np.minimum(20.0 * np.log10(p0 / p1), worst)
+        for _, host, p0s in self._hosts:
+            for station, p0 in zip(self.stations, p0s, strict=True):
+                p1 = band_peaks_many(host, station, self.absorber.mode, installed, temps)[1]
+                self.evaluations += p1.size
+                worst = np.minimum(20.0 * np.log10(p0 / p1), worst)
         return worst
 
     def sampled_worsts(
@@ -202,7 +218,8 @@ class WorstCaseProblem:
         return float(att[0]), float(s[0])
 
     def attenuation(self, parts: Sequence[RingPart], temperature: float) -> float:
-        """Worst-host attenuation [dB] of the rings ``parts`` at ``temperature`` [degC]."""
+        """Worst-host, worst-station attenuation [dB] of the rings ``parts`` at
+        ``temperature`` [degC]."""
         return self.attenuation_with(self.mounted(parts), temperature)[0]
 
     def sampled_worst(self, parts: Sequence[RingPart], temperatures: Sequence[float]) -> float:
