@@ -23,6 +23,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -203,6 +204,7 @@ def ring_monte_carlo(repeat: int = 5) -> None:
     from dvatool.ring.receptance import band_peaks
     from dvatool.sensitivity import run as sr
     from dvatool.sensitivity import study as se
+    from dvatool.sensitivity.ringseeds import RingSeeds
 
     config = shaft_line_31()
     library = material_library(config)
@@ -211,10 +213,14 @@ def ring_monte_carlo(repeat: int = 5) -> None:
     study, _ = se.ring_study(config, library, rings=rings)
     dists = se.scatter_distributions(config.sensitivity.scatter)
     sr.monte_carlo(study, dists, 2000, seed=3, workers=1)  # warm-up
+    t_study = timed(lambda: se.ring_study(config, library, rings=rings))[:2]
     rows_d, rows_mc = [], []
     for _ in range(repeat):
         rows_d.append(timed(lambda: run_design(config))[:2])
-        c, w, mc = timed(lambda: sr.monte_carlo(study, dists, MC_SAMPLES, seed=1, workers=1))
+        # each run from the study as ring_study builds it (its poles over temperature found
+        # by the run itself, as in a user's command)
+        fresh = replace(study, ring_seeds=RingSeeds(study.system, study.nominal, study.seeds))
+        c, w, mc = timed(lambda st=fresh: sr.monte_carlo(st, dists, MC_SAMPLES, seed=1, workers=1))
         rows_mc.append((c, w))
     d, m = np.array(rows_d), np.array(rows_mc)
     print(
@@ -231,6 +237,10 @@ def ring_monte_carlo(repeat: int = 5) -> None:
         f"({m[:, 0].min():.3f}) s, wall {np.median(m[:, 1]):6.3f} ({m[:, 1].min():.3f}) s = "
         f"{mc.samples / m[:, 0].min():,.0f} designs per CPU second (eigenvalue fallback for "
         f"{mc.metrics.exact_poles} designs)"
+    )
+    print(
+        f"  (setting up the study, ring_study: CPU {t_study[0]:.3f} s, wall {t_study[1]:.3f} s; "
+        "the ring sizing it starts from is in the end-to-end figures)"
     )
     print(
         f"  ratio Monte Carlo / design (issue 29 target <= 8 x): CPU "

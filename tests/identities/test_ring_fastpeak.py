@@ -72,3 +72,48 @@ def test_ring_springs_are_never_evaluated_at_complex_frequencies():
     lo, hi = study.band(batch.natural_omega)
     peak = fastpeak.band_peaks(system, batch, lo, hi, seeds=study.seeds)
     assert np.all(np.isfinite(peak.magnitude))
+
+
+def test_seeds_over_temperature_give_the_eigenproblem_peaks():
+    """The poles predicted from the nominal design's at the nearest of T_0 + 10 k degC
+    (:class:`dvatool.sensitivity.ringseeds.RingSeeds`): the same band peaks as the
+    eigenproblem of every design, and no design needs the eigenproblem more often than with
+    the design temperature's seeds alone."""
+    study = _ring_study()
+    rng = np.random.default_rng(11)
+    n = 400
+    batch = se.parameter("temperature").apply(study, study.batch(n), rng.uniform(-25, 45, n))
+    batch = se.parameter("stiffness").apply(study, batch, rng.uniform(0.9, 1.1, (n, 1)))
+    batch = se.parameter("frequency").apply(study, batch, rng.uniform(0.97, 1.03, n))
+    lo, hi = study.band(batch.natural_omega)
+    seeds = study.seeds_for(batch)
+    assert seeds is not study.seeds
+    over_t = fastpeak.band_peaks(study.system, batch, lo, hi, seeds=seeds)
+    at_t0 = fastpeak.band_peaks(study.system, batch, lo, hi, seeds=study.seeds)
+    every = fastpeak.band_peaks(study.system, batch, lo, hi)
+    assert over_t.exact_poles <= at_t0.exact_poles
+    diff_db = 20.0 * np.log10(over_t.magnitude / every.magnitude)
+    assert np.max(np.abs(diff_db)) < 1e-6
+    # a flat maximum's location is known to about the square root of its value's tolerance
+    # (the design temperature's seeds alone: 2.4e-6 on these designs)
+    assert np.allclose(over_t.omega, every.omega, rtol=1e-5)
+
+
+def test_seeds_over_temperature_are_exact_at_their_temperatures():
+    """At a known temperature the prediction of the nominal design frozen there is its exact
+    poles (the reduced eigenproblem's, converged on the full receptance)."""
+    from dvatool.model.poles import own_tuning_batch, reduced_coupled_poles
+
+    from dvatool.sensitivity.ringseeds import TEMPERATURE_STEP
+
+    study = _ring_study()
+    known = study.temperature + np.array([-TEMPERATURE_STEP, TEMPERATURE_STEP])
+    batch = se.parameter("temperature").apply(study, study.batch(2), known)
+    frozen = own_tuning_batch(study.system, batch)
+    predicted = study.seeds_for(batch).predict(frozen)
+    plain = replace(study.system, springs=())
+    exact = reduced_coupled_poles(plain, frozen, 2.0 * float(study.model.omega.max()))
+    for i in range(2):
+        for p in predicted[i]:
+            nearest = exact[i][np.nanargmin(np.abs(exact[i] - p))]
+            assert abs(p - nearest) <= 1e-8 * abs(nearest)

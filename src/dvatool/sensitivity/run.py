@@ -84,7 +84,7 @@ def evaluate(study: Study, batch: DesignBatch) -> Metrics:
         without = BandPeak(np.repeat(one.magnitude, n), np.repeat(one.omega, n))
     else:
         without = band_peaks(study.system, host, lo, hi)
-    with_abs = band_peaks(study.system, batch, lo, hi, seeds=study.seeds)
+    with_abs = band_peaks(study.system, batch, lo, hi, seeds=study.seeds_for(batch))
     at = without.omega[:1].reshape(()) if constant else without.omega
     at_resonance = np.abs(receptance(study.system, at, batch))
     return Metrics(

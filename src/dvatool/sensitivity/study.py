@@ -21,6 +21,7 @@ from dvatool.model.design_batch import DesignBatch, PeakSystem, note_varying, va
 from dvatool.model.fastpeak import PoleSeeds, pole_seeds
 from dvatool.model.wheelset import TWO_PI, TorsionModel
 from dvatool.ring.mounted import RingSpring, modulus_parts
+from dvatool.sensitivity.ringseeds import RingSeeds
 
 TRUNCATE_SIGMA = 4.0  # normal scatter is truncated at +-4 sigma
 
@@ -58,6 +59,15 @@ class Study:
     seeds: PoleSeeds = field(repr=False)
     temperature: float | None = None  # ring design temperature [degC]; None: no ring
     note: str = ""  # what is studied (the realised ring), for the output
+    ring_seeds: RingSeeds | None = field(default=None, repr=False)  # rings: seeds over T
+
+    def seeds_for(self, batch: DesignBatch) -> PoleSeeds:
+        """The pole seeds of a batch: the nominal design's, or for a ring study the nominal
+        design's at the known temperatures nearest to each design
+        (:class:`dvatool.sensitivity.ringseeds.RingSeeds`)."""
+        if self.ring_seeds is None or batch.temperature is None:
+            return self.seeds
+        return self.ring_seeds.for_batch(batch.temperature)
 
     @property
     def mode_position(self) -> int:
@@ -146,6 +156,12 @@ def make_study(
         damping_ratio=np.asarray(model.damping_ratios, dtype=float)[None, :],
         temperature=np.array([[float(temperature)]]) if rings else None,
     )
+    seeds = pole_seeds(
+        system,
+        nominal,
+        columns=_varied_columns(model, mode, perturbed, len(absorbers)),
+        upto=_seed_window(model, mode),
+    )
     return Study(
         model=model,
         station=station,
@@ -154,14 +170,10 @@ def make_study(
         perturbed=perturbed,
         system=system,
         nominal=nominal,
-        seeds=pole_seeds(
-            system,
-            nominal,
-            columns=_varied_columns(model, mode, perturbed, len(absorbers)),
-            upto=_seed_window(model, mode),
-        ),
+        seeds=seeds,
         temperature=float(temperature) if rings else None,
         note=note,
+        ring_seeds=RingSeeds(system, nominal, seeds) if rings else None,
     )
 
 
