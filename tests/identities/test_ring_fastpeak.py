@@ -103,7 +103,6 @@ def test_seeds_over_temperature_are_exact_at_their_temperatures():
     """At a known temperature the prediction of the nominal design frozen there is its exact
     poles (the reduced eigenproblem's, converged on the full receptance)."""
     from dvatool.model.poles import own_tuning_batch, reduced_coupled_poles
-
     from dvatool.sensitivity.ringseeds import TEMPERATURE_STEP
 
     study = _ring_study()
@@ -117,3 +116,19 @@ def test_seeds_over_temperature_are_exact_at_their_temperatures():
         for p in predicted[i]:
             nearest = exact[i][np.nanargmin(np.abs(exact[i] - p))]
             assert abs(p - nearest) <= 1e-8 * abs(nearest)
+
+
+def test_a_ring_study_pickles_with_its_seeds_over_temperature():
+    """A study (inside a Monte Carlo result) can go to another process: its seeds over
+    temperature pickle, and predict the same poles there."""
+    import pickle
+
+    from dvatool.model.poles import own_tuning_batch
+
+    study = _ring_study()
+    batch = se.parameter("temperature").apply(study, study.batch(3), np.array([-20.0, 5, 40]))
+    frozen = own_tuning_batch(study.system, batch)
+    before = study.seeds_for(batch).predict(frozen)
+    assert not np.allclose(before, study.seeds.predict(frozen))  # not the T_0 prediction
+    again = pickle.loads(pickle.dumps(study))
+    np.testing.assert_array_equal(again.seeds_for(batch).predict(frozen), before)

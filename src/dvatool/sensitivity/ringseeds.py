@@ -62,6 +62,15 @@ class RingSeeds:
         self._rings = [a for a, s in enumerate(self.system.springs) if s is not None]
         self._t0 = float(self.nominal.temperature[0, 0])
 
+    def __getstate__(self) -> dict:
+        state = dict(self.__dict__)
+        state.pop("_lock")  # a lock does not pickle (a study sent to another process)
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._lock = threading.Lock()
+
     def for_batch(self, temperature: np.ndarray) -> PoleSeeds:
         """Seeds that predict each design of a batch with ring ``temperature`` (n, 1) [degC]
         from the nearest known temperature (those the batch spans found first)."""
@@ -133,10 +142,10 @@ class _NearestSeeds(PoleSeeds):
         moved[:, np.searchsorted(cols, used)] = dx
         x = self.vector[cols] + moved  # (n, len(cols)): every other column is the base's
         at = np.searchsorted(cols, self.columns)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             own = np.log(np.abs(x[:, at]))
             known = np.log(np.abs(np.array([p.vector[self.columns] for p in self.points])))
-        distance = np.sum((own[:, None, :] - known[None, :, :]) ** 2, axis=2)
+            distance = np.sum((own[:, None, :] - known[None, :, :]) ** 2, axis=2)
         nearest = np.argmin(np.where(np.isfinite(distance), distance, np.inf), axis=1)
         out = np.empty((len(batch), self.poles.size), dtype=complex)
         for j, p in enumerate(self.points):
