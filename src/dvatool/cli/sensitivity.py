@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import threading
 import time
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -174,7 +174,7 @@ def sensitivity(
     if not math.isfinite(threshold_db):
         fail_input([f"--threshold: expected a finite number (got {threshold_db})"])
     workers = jobs if jobs > 0 else default_workers()
-    studies = _study(config, name, mode, absorber)  # the evaluation's (report, batch)
+    studies, upstream = _study(config, name, mode, absorber)  # the evaluation's (report, batch)
     if monte_carlo is None:
         ranges = [_parse_range(text) if text else None for text in range_ or []]
         result = _sweep(studies, params, ranges, points, threshold_db, workers, name)
@@ -193,7 +193,8 @@ def sensitivity(
         from dvatool.cli.verdicts import check_criteria
         from dvatool.sensitivity.analysis import monte_carlo_figures
 
-        check_criteria(config, monte_carlo_figures(result), name)
+        # the design's (or the ring's) figures too: both ran here, as in dvatool batch
+        check_criteria(config, {**upstream, **monte_carlo_figures(result)}, name)
 
 
 def _parameters(
@@ -220,10 +221,12 @@ def _parameters(
         fail_input([f"--parameter: {exc}"])
 
 
-def _study(config: Config, name: str, mode: int | None, absorber: str | None) -> tuple[Study, ...]:
+def _study(
+    config: Config, name: str, mode: int | None, absorber: str | None
+) -> tuple[tuple[Study, ...], dict[str, Any]]:
     """The studies (one per response station) of the config's realised rings (with
     [absorbers.ring]) or of its design: the evaluation's ``studies``, as ``dvatool report``
-    and ``batch`` study it."""
+    and ``batch`` study it; and the ``[criteria]`` figures of that ring or design."""
     from dvatool.evaluation import Evaluation
     from dvatool.io.problems import ConfigError
     from dvatool.ring.schema import has_rings
@@ -245,7 +248,7 @@ def _study(config: Config, name: str, mode: int | None, absorber: str | None) ->
     if len(studies) > 1:
         stations = ", ".join(st.station for st in studies)
         info(f"{name}: at the worst of the response stations {stations}, design by design")
-    return studies
+    return studies, ev.figures([upstream])
 
 
 def _sweep(
