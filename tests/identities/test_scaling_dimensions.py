@@ -166,6 +166,22 @@ BY_MEANING: dict[str, str] = {
     "rig.suspension.longitudinal_damping": "N s/m",
     "rig.suspension.lateral_stiffness": "N/m",
     "rig.suspension.lateral_damping": "N s/m",
+    "rig.suspension.vertical_stiffness": "N/m",
+    "rig.suspension.vertical_damping": "N s/m",
+    "rig.bending.modes[].frequency": "Hz",
+    "rig.bending.modes[].damping_ratio": "-",
+    "rig.bending.modes[].modal_mass": "kg",  # a generalised mass of dimensionless shapes
+    "rig.bending.modes[].shape.*": "-",  # a mode shape is normalised
+    "rig.bending.modes[].rotation.*": "1/m",  # the shape's slope: shape per length
+    "rig.bending.modes[].axle_box_shape.*": "-",
+    "rig.bending.wheelset_mass": "kg",
+    "rig.bending.roll_inertia": "kg m^2",
+    "rig.bending.shaker_arm": "m",
+    "rig.bending.roller_radius": "m",
+    "rig.bending.roller_crown_radius": "m",
+    "rig.bending.wheel_profile_radius": "m",
+    "rig.bending.youngs_modulus": "Pa",
+    "rig.bending.poisson_ratio": "-",
     "rig.roller.inertia": "kg m^2",
     "rig.roller.radius": "m",
     "rig.roller.drive_stiffness": "N m/rad",
