@@ -320,18 +320,23 @@ def mode_attenuation(
     lo, hi = band_edges(model, mode_number)
     k = model.mode_position(mode_number)
     zmin = smallest_damping_ratio(model, [a.equivalent_damping_ratio for a in absorbers])
-    with_abs = band_peaks(
+    host = (_model_key(model), station, lo, hi, zmin)
+    with_abs = _memo_peaks(
+        None
+        if springs is not None and any(s is not None for s in springs)
+        else (host, _parameters(absorbers)),
         lambda w: np.abs(rolling_receptance_with(model, w, station, absorbers, springs=springs)),
         lo,
         hi,
-        min_damping=zmin,
+        zmin,
     )
     if model.damping_ratios[k] > 0.0:
-        without = band_peaks(
+        without = _memo_peaks(
+            (host, ()),
             lambda w: np.abs(rolling_receptance_with(model, w, station, ())),
             lo,
             hi,
-            min_damping=zmin,
+            zmin,
         )
     else:
         wk = float(model.omega[k])
@@ -353,6 +358,54 @@ def mode_attenuation(
         peak_without_at_edge=without.resonance_at_edge,
         peak_with_at_edge=with_abs.resonance_at_edge,
     )
+
+
+_PEAKS: dict[tuple, BandPeaks] = {}
+PEAKS_KEPT = 4096  # band peaks remembered by :func:`mode_attenuation` (then forgotten)
+
+
+def _model_key(model: TorsionModel) -> tuple:
+    """What the receptance of :func:`rolling_receptance` reads from a model, as a key."""
+    return (
+        model.frequencies_hz.tobytes(),
+        model.damping_ratios.tobytes(),
+        model.modal_inertias.tobytes(),
+        model.shapes.tobytes(),
+        model.shapes.shape,
+        model.stations,
+        float(model.rolling_radius),
+    )
+
+
+def _parameters(absorbers: Sequence[Absorber]) -> tuple:
+    return tuple(
+        (a.station, float(a.inertia), float(a.stiffness), float(a.damping), float(a.loss_factor))
+        for a in absorbers
+    )
+
+
+def _memo_peaks(
+    key: tuple | None,
+    magnitude: Any,
+    lo: float,
+    hi: float,
+    zmin: float,
+) -> BandPeaks:
+    """:func:`~dvatool.model.peaks.band_peaks` of ``magnitude`` on [lo, hi], remembered by
+    ``key`` (the model's receptance data, the station, the band, the grid's damping and the
+    absorbers' parameters; None: not remembered, e.g. frequency-dependent springs): a design
+    is evaluated more than once (an optimisation's record and the design's attenuation, every
+    candidate of ``dvatool place`` against the same wheelset without absorbers), and the
+    answer is a function of the key alone."""
+    if key is None:
+        return band_peaks(magnitude, lo, hi, min_damping=zmin)
+    found = _PEAKS.get(key)
+    if found is None:
+        found = band_peaks(magnitude, lo, hi, min_damping=zmin)
+        if len(_PEAKS) >= PEAKS_KEPT:
+            _PEAKS.clear()
+        _PEAKS[key] = found
+    return found
 
 
 def worst_station(per_station: Sequence[ModeAttenuation]) -> ModeAttenuation:
