@@ -46,7 +46,7 @@ if TYPE_CHECKING:
     from dvatool.config import Config
 
 EXHAUSTIVE_LIMIT = 256  # combinations searched exhaustively; beyond, coordinate-wise
-SPECULATE = False  # the lock-step searches ask for one Nelder-Mead point at a time
+SPECULATE = True  # the lock-step searches ask for one Nelder-Mead point at a time
 
 RuleKind = Literal["designed", "given", "ratio"]
 

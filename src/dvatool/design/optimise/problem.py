@@ -301,9 +301,26 @@ class OptimisationProblem:
         """:meth:`objective` of a batch of designs (``params`` arrays (n_b, n_abs)): (n_b,)."""
         self.evaluations += int(np.shape(params[0])[0])
         total = np.zeros(np.shape(params[0])[0])
-        for t, (value, _) in zip(targets, self.measures_batch(targets, params), strict=True):
+        for t, value in zip(targets, self._values(targets, params), strict=True):
             total = total + np.max(np.log(value / t.reference), axis=-1)
         return np.where(np.isfinite(total), total, np.inf)
+
+    def _values(self, targets: Sequence[Target], params: Params) -> list[np.ndarray]:
+        """The measures (n_b, n_h) of :meth:`measures_batch` alone (no band maxima), peak
+        targets by :func:`~dvatool.design.optimise.stack.peak_values`."""
+        out: list[np.ndarray | None] = [None] * len(targets)
+        groups: dict[bytes, list[int]] = {}
+        for i, t in enumerate(targets):
+            if t.criterion == "h2":
+                out[i] = _h2_measure(self, t, params)[0]
+            else:
+                groups.setdefault(t.scales.tobytes(), []).append(i)
+        for idx in groups.values():
+            st = self.peak_stack([targets[i] for i in idx])
+            found = stack.peak_values(st, tuple(p[None] for p in params))
+            for i, value in zip(idx, found, strict=True):
+                out[i] = value[0]
+        return out  # type: ignore[return-value]
 
     def group_blocks(self, ts: Sequence[Target]) -> tuple[np.ndarray, ...]:
         """The host blocks of peak targets on the same hosts, joined along frequency (cached)."""
