@@ -143,7 +143,8 @@ def apply_batch(
     problem: OptimisationProblem, free: Sequence[FreeParameters], zs: np.ndarray
 ) -> Params:
     """:func:`apply_all` for a batch of parameter vectors ``zs`` (n_p, n): arrays (n_p, n_abs)."""
-    k, c, eta, scale = (np.repeat(p[None], len(zs), axis=0) for p in problem.params)
+    n = len(zs)
+    k, c, eta, scale = (np.repeat(p[None], n, axis=0) for p in problem.params)
     at = 0
     for f in free:  # FreeParameters.apply, for every row at once
         i = f.index
@@ -656,12 +657,23 @@ class RequestBatcher:
 
     def __init__(self) -> None:
         self._stacks: dict[tuple, stack.Stack] = {}
+        self._signatures: dict[tuple, tuple] = {}
+
+    def _signature(self, r: Request) -> tuple | None:
+        """:func:`_signature`, remembered per (problem, targets): it depends on them alone
+        (the entry holds them, so that their ids are not reused while it is kept)."""
+        key = (id(r.problem), tuple(id(t) for t in r.targets), len(r.params))
+        found = self._signatures.get(key)
+        if found is None or found[0] is not r.problem:
+            found = (r.problem, tuple(r.targets), _signature(r))
+            self._signatures[key] = found
+        return found[2]
 
     def __call__(self, items: Sequence[tuple[int, Request]]) -> list[np.ndarray]:
         out: list[np.ndarray | None] = [None] * len(items)
         groups: dict[tuple, list[int]] = {}
         for j, (_, r) in enumerate(items):
-            key = _signature(r)
+            key = self._signature(r)
             if key is None:
                 out[j] = r.evaluate()
             else:

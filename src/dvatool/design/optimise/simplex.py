@@ -100,9 +100,12 @@ def nelder_mead(
             xbar = np.add.reduce(sim[:-1], 0) / n
             worst = sim[-1]
             # reflection, expansion, outside and inside contraction, each clipped to the bounds
-            cand = np.clip(
-                _COEF[:, :1] * xbar + _COEF[:, 1:] * worst if speculate else 2 * xbar - worst,
-                lower,
+            # np.minimum(np.maximum(x, lower), upper) is np.clip(x, lower, upper)
+            cand = np.minimum(
+                np.maximum(
+                    _COEF[:, :1] * xbar + _COEF[:, 1:] * worst if speculate else 2 * xbar - worst,
+                    lower,
+                ),
                 upper,
             )
             known = (yield cand) if speculate else None

@@ -341,17 +341,48 @@ def _magnitudes_at(st: Stack, params: tuple[np.ndarray, ...], where: np.ndarray)
     """|R| (M, P, n_h, K) [m/N] at joined-grid indices ``where`` (M, P, n_h, K), from the
     cached host blocks: element by element the arithmetic of :func:`grid_magnitudes`."""
     m, p, n_h, k = where.shape
+    if st.plain and 0 < st.inertia.shape[-1] <= 2:
+        g = _grid_parts(st)
+        n_f = st.omega.shape[-1]
+        rows = (np.arange(m)[:, None, None, None] * n_h + np.arange(n_h)[:, None]) * n_f
+        flat = (rows + where).reshape(-1)  # into (M, n_h, n_f)
+        shape = where.shape
+
+        def at(a: np.ndarray) -> np.ndarray:
+            return a.reshape(-1).take(flat).reshape(shape)
+
+        omega_at = ((np.arange(m)[:, None, None, None] * n_f) + where).reshape(-1)
+        jw = g["jw"].reshape(-1).take(omega_at).reshape(shape)
+        kk, c, eta = params[:3]
+        comp = []
+        for j in range(kk.shape[-1]):
+            kd = (kk[..., j] * (1.0 + 1j * eta[..., j]))[:, :, None, None]
+            kappa = kd + jw * c[..., j][:, :, None, None]
+            inverse_mass = g["inverse_mass"][j].reshape(-1).take(omega_at).reshape(shape)
+            comp.append(1.0 / kappa - inverse_mass)
+        u = [at(x) for x in g["u"]]
+        v = [at(x) for x in g["v"]]
+        rr = at(g["rr"])
+        if len(comp) == 1:
+            r = rr - u[0] * v[0] / (comp[0] + at(g["dd"][0][0]))
+        else:
+            a = at(g["dd"][0][0]) + comp[0]
+            d = at(g["dd"][1][1]) + comp[1]
+            b, cc = at(g["dd"][0][1]), at(g["dd"][1][0])
+            det = a * d - b * cc
+            r = rr - (u[0] * (d * v[0] - b * v[1]) + u[1] * (a * v[1] - cc * v[0])) / det
+        return np.abs(st.r2 * r)
     lead = (np.arange(m)[:, None, None, None], np.arange(n_h)[None, None, :, None], where)
-    flat = [b.reshape((m, n_h) + b.shape[3:]) for b in st.blocks]  # (M, n_h, n_f, ., .)
-    rc, rd, dd, dc = (b[lead] for b in flat)  # (M, P, n_h, K, ., .)
+    flat_blocks = [b.reshape((m, n_h) + b.shape[3:]) for b in st.blocks]  # (M, n_h, n_f, ...)
+    rc, rd, dd, dc = (b[lead] for b in flat_blocks)  # (M, P, n_h, K, ., .)
     if st.grid_terms is None:
         st.grid_terms = _terms(st, st.omega)
-    jw, inverse_mass = st.grid_terms  # (M, 1, n_f, 1), (M, 1, n_f, n_abs)
+    jw_all, inverse_all = st.grid_terms  # (M, 1, n_f, 1), (M, 1, n_f, n_abs)
     w_lead = (np.arange(m)[:, None, None, None], 0, where)
-    terms = (jw[w_lead], inverse_mass[w_lead])  # (M, P, n_h, K, .)
+    terms = (jw_all[w_lead], inverse_all[w_lead])  # (M, P, n_h, K, .)
     omega = st.omega[w_lead]
-    comp = compliance(st, omega, tuple(q[:, :, None, None] for q in params), terms)
-    r = _woodbury(rc[..., 0, 0], rd[..., 0, :], dc[..., :, 0], dd, comp)
+    comp_all = compliance(st, omega, tuple(q[:, :, None, None] for q in params), terms)
+    r = _woodbury(rc[..., 0, 0], rd[..., 0, :], dc[..., :, 0], dd, comp_all)
     return np.abs(st.r2 * r)
 
 
