@@ -648,6 +648,9 @@ def optimise_absorber(
 # --------------------------------------------------------------------------------------------
 
 
+STACKS_KEPT = 6  # stacks of alike requests a RequestBatcher keeps (each ~1 MB on the bench)
+
+
 class RequestBatcher:
     """Evaluates the requests of several searches (:func:`~dvatool.design.optimise.simplex.
     drive_many`) together: requests alike (peak targets on the same hosts of one wheelset, the
@@ -685,6 +688,8 @@ class RequestBatcher:
                 continue
             skey = tuple((id(r.problem), tuple(id(t) for t in r.targets)) for r in reqs)
             if skey not in self._stacks:
+                if len(self._stacks) >= STACKS_KEPT:  # the oldest: searches moved on
+                    del self._stacks[next(iter(self._stacks))]
                 self._stacks[skey] = stack.stack_of([(r.problem, r.targets) for r in reqs])
             counts = [len(r.params[0]) for r in reqs]
             most = max(counts)
