@@ -16,7 +16,7 @@ as in :class:`~dvatool.design.optimise.problem.Target`.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -40,6 +40,8 @@ class TargetRows:
     hi: np.ndarray
     step: np.ndarray
     reference: np.ndarray
+    inner: np.ndarray | None = None  # cached by _grid_candidates
+    edges: dict[tuple, tuple[np.ndarray, ...]] = field(default_factory=dict)  # likewise
 
 
 @dataclass
@@ -472,21 +474,26 @@ def _grid_candidates(t: TargetRows, m: np.ndarray) -> tuple[np.ndarray, ...]:
     """The ``CANDIDATES`` largest interior local maxima of |R| on the grid (``m`` (M, P, n_h,
     n_f), zero out of band): (log omega, value (-1: none), log lo, log hi, step), each (M, P,
     n_h, CANDIDATES)."""
-    band = t.inband[:, None]
-    inner = band[..., 1:-1] & band[..., :-2] & band[..., 2:]
-    is_max = inner & (m[..., 1:-1] > m[..., :-2]) & (m[..., 1:-1] >= m[..., 2:])
-    values = np.where(is_max, m[..., 1:-1], -1.0)
+    if t.inner is None:  # grid points inside the band with both neighbours (M, 1, n_h, n_f - 2)
+        band = t.inband[:, None]
+        t.inner = band[..., 1:-1] & band[..., :-2] & band[..., 2:]
+    centre = m[..., 1:-1]
+    is_max = t.inner & (centre > m[..., :-2]) & (centre >= m[..., 2:])
+    values = np.where(is_max, centre, -1.0)
     # the CANDIDATES largest, in any order (each is refined on its own, the largest counts)
     order = np.argpartition(-values, CANDIDATES - 1, axis=-1)[..., :CANDIDATES]
-    value = np.take_along_axis(values, order, axis=-1)
-    shape = value.shape
-    return (
-        np.take_along_axis(t.x[:, None, None, 1:-1], order, axis=-1),
-        value,
-        np.broadcast_to(t.lo[:, None, :, None], shape),
-        np.broadcast_to(t.hi[:, None, :, None], shape),
-        np.broadcast_to(t.step[:, None, None, None], shape),
-    )
+    shape = order.shape
+    rows = np.arange(values.size // values.shape[-1])[:, None]
+    value = values.reshape(-1, values.shape[-1])[rows, order.reshape(rows.size, -1)].reshape(shape)
+    x = t.x[np.arange(shape[0])[:, None, None, None], order + 1]
+    edges = t.edges.get(shape)
+    if edges is None:
+        edges = t.edges[shape] = (
+            np.broadcast_to(t.lo[:, None, :, None], shape),
+            np.broadcast_to(t.hi[:, None, :, None], shape),
+            np.broadcast_to(t.step[:, None, None, None], shape),
+        )
+    return (x, value, *edges)
 
 
 def refine(
