@@ -1,24 +1,25 @@
 """Benchmark `dvatool report` and `dvatool batch --report` against the commands they replace.
 
-Timed, in one run, each as a fresh process (imports included), best of ``--repeat``:
+Timed, in one run, each as a fresh process (imports included), the cases interleaved
+(``--repeat`` rounds, each case once per round; the minimum and the median reported):
 
-- ``dvatool report configs/ltn_inrets_bench.toml --out DIR`` (target: < 3 s), against the
-  commands whose results it shows, run one after the other with their figures (``design
-  --out``, ``modes``, ``sensitivity --parameter inertia --out``, ``sensitivity --monte-carlo
-  10000 --out``): what a reviewer's folder of PNG files costs today;
-- ``dvatool batch configs --out DIR --jobs 1`` with and without ``--report`` (target: the
-  report adds < 30 %), and ``--plots`` (the batch that draws the figures as PNG files).
+- ``dvatool batch configs --report --out DIR`` against ``dvatool batch configs --plots --out
+  DIR`` (issue 29's target: at most 2x), with ``--jobs 1`` and ``--jobs 2``: the report draws
+  every figure of every section as SVG, ``--plots`` the commands' figures as PNG;
+- ``dvatool batch configs --out DIR --jobs 1`` (no figure at all);
+- ``dvatool report configs/ltn_inrets_bench.toml --out DIR`` against ``dvatool design ... --out
+  DIR`` (the design's figure) and against the commands whose results it shows, run one after
+  the other with their figures (``design --out``, ``modes``, ``sensitivity --parameter inertia
+  --out``, ``sensitivity --monte-carlo 10000 --out``).
 
-Wall clock and CPU time (user + system of the child): the machine is shared, so wall times are
-noisy and the CPU times are the steadier measure.
+Wall clock and CPU time (user + system of the child and of its pool workers): the machine is
+shared, so wall times are noisy and the CPU times are the steadier measure; the load average
+is printed before and after. BLAS threads are pinned to 1.
 
-The report's cost over ``batch`` is then split, in a separate in-process run of ``batch
---report -j 1``, into the figures (each report figure's plot function plus matplotlib's SVG
-writer, timed around :func:`dvatool.report.sections.figure`) and everything else (the analyses
-a report has and ``batch`` does not run - placement, the Figure 8 sweep, corrugation - and the
-HTML). ``batch`` without ``--plots`` draws no figure at all, so the figures are a cost of their
-own: matplotlib's floor for them, since the report draws each figure with the command's own
-plot function. Run: ``python benchmarks/bench_report.py``.
+The report's figures are then timed apart, in a separate in-process run of ``batch --report
+-j 1``: each report figure's plot function plus matplotlib's SVG writer, timed around
+:func:`dvatool.io.blocks.figure`. Run: ``python benchmarks/bench_report.py [--repeat 3]
+[--target-only]``.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 import argparse
 import resource
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -57,19 +59,25 @@ def timed(cmds: list[list[str]]) -> tuple[float, float]:
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def best(make: callable, repeat: int) -> tuple[float, float]:
-    runs = []
+def interleaved(cases: dict, repeat: int) -> dict[str, list[tuple[float, float]]]:
+    """Every case once per round, ``repeat`` rounds: (wall, cpu) of each run, by case."""
+    runs: dict[str, list[tuple[float, float]]] = {name: [] for name in cases}
     for _ in range(repeat):
-        with tempfile.TemporaryDirectory() as tmp:
-            runs.append(timed(make(Path(tmp))))
-    return min(r[0] for r in runs), min(r[1] for r in runs)
+        for name, make in cases.items():
+            with tempfile.TemporaryDirectory() as tmp:
+                runs[name].append(timed(make(Path(tmp))))
+    return runs
+
+
+def load() -> str:
+    return "load average " + " ".join(f"{x:.1f}" for x in os.getloadavg())
 
 
 FIGURE_TIMER = """
 import sys, time
-import dvatool.report.sections as sections
+import dvatool.io.blocks as blocks
 spent = [0.0, 0]
-draw = sections.figure
+draw = blocks.figure
 def timed(*args, **kwargs):
     t0 = time.process_time()
     try:
@@ -77,7 +85,7 @@ def timed(*args, **kwargs):
     finally:
         spent[0] += time.process_time() - t0
         spent[1] += 1
-sections.figure = timed
+blocks.figure = timed
 from dvatool.cli import main
 sys.argv = ["dvatool", "batch", "configs", "--out", sys.argv[1], "-j", "1", "--report"]
 try:
@@ -104,43 +112,75 @@ def figure_time() -> tuple[float, int]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument(
+        "--target-only", action="store_true", help="only batch --report against batch --plots"
+    )
     args = parser.parse_args()
     d = DVATOOL
+
+    def batch(*extra: str) -> callable:
+        return lambda t: [[d, "batch", "configs", "--out", str(t), *extra]]
+
     cases = {
-        "report (bench)": lambda t: [[d, "report", str(BENCH), "--out", str(t)]],
-        "the commands (bench, with figures)": lambda t: [
-            [d, "design", str(BENCH), "--out", str(t)],
-            [d, "modes", str(BENCH)],
-            [d, "sensitivity", str(BENCH), "-p", "inertia", "--out", str(t)],
-            [d, "sensitivity", str(BENCH), "--monte-carlo", "10000", "--out", str(t)],
-        ],
-        "batch configs": lambda t: [[d, "batch", "configs", "--out", str(t), "-j", "1"]],
-        "batch configs --plots": lambda t: [
-            [d, "batch", "configs", "--out", str(t), "-j", "1", "--plots"]
-        ],
-        "batch configs --report": lambda t: [
-            [d, "batch", "configs", "--out", str(t), "-j", "1", "--report"]
-        ],
+        "batch configs --plots -j 1": batch("-j", "1", "--plots"),
+        "batch configs --report -j 1": batch("-j", "1", "--report"),
+        "batch configs --plots -j 2": batch("-j", "2", "--plots"),
+        "batch configs --report -j 2": batch("-j", "2", "--report"),
     }
+    if not args.target_only:
+        cases |= {
+            "batch configs -j 1": batch("-j", "1"),
+            "report (bench)": lambda t: [[d, "report", str(BENCH), "--out", str(t)]],
+            "design --out (bench)": lambda t: [[d, "design", str(BENCH), "--out", str(t)]],
+            "the commands (bench, with figures)": lambda t: [
+                [d, "design", str(BENCH), "--out", str(t)],
+                [d, "modes", str(BENCH)],
+                [d, "sensitivity", str(BENCH), "-p", "inertia", "--out", str(t)],
+                [d, "sensitivity", str(BENCH), "--monte-carlo", "10000", "--out", str(t)],
+            ],
+        }
     os.chdir(ROOT)
+    print(f"{os.cpu_count()} cores, {load()}; {args.repeat} interleaved rounds", flush=True)
+    runs = interleaved(cases, args.repeat)
+    print(f"after the runs: {load()}")
     results = {}
-    for name, make in cases.items():
-        results[name] = best(make, args.repeat)
-        wall, cpu = results[name]
-        print(f"{name:40s} wall {wall:6.2f} s   cpu {cpu:6.2f} s", flush=True)
-    base_w, base_c = results["batch configs"]
-    rep_w, rep_c = results["batch configs --report"]
-    plot_w, plot_c = results["batch configs --plots"]
-    fig_cpu, n_figures = min((figure_time() for _ in range(args.repeat)), key=lambda r: r[0])
-    rest_c = rep_c - base_c - fig_cpu
+    for name, r in runs.items():
+        wall = [w for w, _ in r]
+        cpu = [c for _, c in r]
+        results[name] = (min(wall), min(cpu))
+        print(
+            f"{name:36s} wall min {min(wall):7.2f} s median {statistics.median(wall):7.2f} s"
+            f"   cpu min {min(cpu):7.2f} s median {statistics.median(cpu):7.2f} s"
+        )
+
+    def ratio(a: str, b: str) -> str:
+        (aw, ac), (bw, bc) = results[a], results[b]
+        return f"wall x{aw / bw:.2f}, cpu x{ac / bc:.2f}"
+
+    print()
+    for j in ("1", "2"):
+        print(
+            f"batch --report / batch --plots, -j {j}: "
+            f"{ratio(f'batch configs --report -j {j}', f'batch configs --plots -j {j}')}"
+            "   (target: <= 2)"
+        )
+    if args.target_only:
+        return
     print(
-        f"\nbatch --report adds cpu {rep_c - base_c:.2f} s to batch: {n_figures} figures "
-        f"{fig_cpu:.2f} s ({fig_cpu / n_figures * 1e3:.0f} ms each), the rest {rest_c:.2f} s "
-        f"(+{100 * rest_c / base_c:.0f} % of batch)"
-        f"\nbatch --report / batch:        wall x{rep_w / base_w:.2f}, cpu x{rep_c / base_c:.2f}"
-        f"\nbatch --report / batch --plots: wall x{rep_w / plot_w:.2f}, cpu x{rep_c / plot_c:.2f}"
-        f"\nreport / the commands (bench): wall x"
-        f"{results['report (bench)'][0] / results['the commands (bench, with figures)'][0]:.2f}"
+        "batch --report / batch, -j 1:         "
+        f"{ratio('batch configs --report -j 1', 'batch configs -j 1')}"
+    )
+    print(
+        f"report / design --out (bench):        {ratio('report (bench)', 'design --out (bench)')}"
+    )
+    print(
+        "report / the commands (bench):       "
+        f"{ratio('report (bench)', 'the commands (bench, with figures)')}"
+    )
+    fig_cpu, n_figures = min((figure_time() for _ in range(args.repeat)), key=lambda r: r[0])
+    print(
+        f"batch --report -j 1 draws {n_figures} report figures: cpu {fig_cpu:.2f} s "
+        f"({fig_cpu / n_figures * 1e3:.0f} ms each, plot function and SVG writer)"
     )
 
 

@@ -1,12 +1,16 @@
 """A matplotlib figure as an SVG element to inline in an HTML page.
 
 The figure is written by :func:`dvatool.io.files.figure_bytes` (the one deterministic figure
-writer) with the glyphs as paths, so that it looks the same in every browser whatever fonts
-are installed. The XML prolog, the DOCTYPE and matplotlib's metadata (a URL and a version) are
-dropped; every ``id`` gets a per-figure prefix, because several figures in one page would
-otherwise share ids (``figure_1``, ``DejaVuSans-31``) and an ``url(#...)`` of one figure could
-resolve into another; the element gets a ``<title>`` and ``role="img"`` for screen readers and
-scales to the width of the page.
+writer) with its text as SVG ``<text>`` (``svg.fonttype = "none"``): matplotlib lays the text
+out with DejaVu Sans and anchors every string where it belongs (``text-anchor``), and the
+browser draws it in the first font of matplotlib's list that it has (DejaVu Sans, Bitstream
+Vera Sans, Verdana, ... - Verdana has nearly DejaVu's metrics). Writing each glyph as a path
+instead took about a fifth of the time of writing a figure and half of its bytes; as text the
+figures' labels can also be searched and copied, in the page and in its PDF. The XML prolog,
+the DOCTYPE and matplotlib's metadata (a URL and a version) are dropped; every ``id`` gets a
+per-figure prefix, because several figures in one page would otherwise share ids (``figure_1``,
+``DejaVuSans-31``) and an ``url(#...)`` of one figure could resolve into another; the element
+gets a ``<title>`` and ``role="img"`` for screen readers and scales to the width of the page.
 """
 
 from __future__ import annotations
@@ -25,12 +29,12 @@ _SIZE = re.compile(r'<svg\b([^>]*?)\swidth="([0-9.]+)pt"\s+height="([0-9.]+)pt"'
 
 
 def figure_svg(figure: Any) -> str:
-    """The SVG text of a matplotlib figure (closed afterwards), glyphs as paths."""
+    """The SVG text of a matplotlib figure (closed afterwards), its text as ``<text>``."""
     import matplotlib.pyplot as plt
 
     from dvatool.io.files import figure_bytes
 
-    with plt.rc_context({"svg.fonttype": "path"}):
+    with plt.rc_context({"svg.fonttype": "none"}):
         return figure_bytes(figure, "svg").decode("utf-8")
 
 
