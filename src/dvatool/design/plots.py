@@ -17,7 +17,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from dvatool.design.absorber import Absorber, equal_peak_design, rolling_receptance_with
-from dvatool.io.plotting import db, plain_log_ticks, pyplot_module, with_absorbers, wrap_title
+from dvatool.io.plotting import (
+    db,
+    plain_log_ticks,
+    pyplot_module,
+    shared,
+    with_absorbers,
+    wrap_title,
+)
 from dvatool.model.wheelset import TWO_PI
 
 if TYPE_CHECKING:
@@ -28,6 +35,7 @@ if TYPE_CHECKING:
     from dvatool.measurements.data import Measurement
 
 
+@shared
 def plot_receptance(
     result: DesignResult,
     points: int = 3000,
@@ -179,6 +187,7 @@ def equal_peak_versions(result: DesignResult) -> list[Absorber]:
     return out
 
 
+@shared
 def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
     """|R_xx| in each targeted band: without absorbers, equal peak, optimised."""
     from dvatool.design.optimise import scaled_model

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from dvatool.io.plotting import pyplot_module
+from dvatool.io.plotting import pyplot_module, shared
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -14,6 +14,7 @@ if TYPE_CHECKING:
     from dvatool.durability.records import RingCheck
 
 
+@shared
 def plot_strain_power(ring: RingCheck) -> Figure:
     """Shear strain amplitude and dissipated power of one ring against frequency, every load
     at the governing ambient temperature and its steady layer temperature (a roughness load:
@@ -49,6 +50,7 @@ def plot_strain_power(ring: RingCheck) -> Figure:
     return fig
 
 
+@shared
 def plot_layer_temperature(ring: RingCheck) -> Figure:
     """Steady layer temperature of one ring against the load level (x the load's amplitude)
     or, for a roughness load over a speed range, against speed; the material's limit."""

@@ -7,9 +7,16 @@ library chooses a matplotlib backend: the command line does (Agg), a notebook ke
 
 from __future__ import annotations
 
-from typing import Any
+import contextlib
+import functools
+import inspect
+import threading
+from collections.abc import Callable, Iterator
+from typing import Any, TypeVar
 
 import numpy as np
+
+P = TypeVar("P", bound=Callable[..., Any])
 
 
 def pyplot_module() -> Any:
@@ -17,6 +24,70 @@ def pyplot_module() -> Any:
     import matplotlib.pyplot as plt
 
     return plt
+
+
+_SHARED = threading.local()  # this thread's figures of the open shared_figures(), or None
+
+
+@contextlib.contextmanager
+def shared_figures() -> Iterator[None]:
+    """Within: a figure of a :func:`shared` plot function is drawn once, whoever asks for it.
+
+    ``dvatool batch --plots --report`` writes a config's figures as PNG (the commands'
+    files) and then as SVG (its report): the second ask returns the Figure the first drew, and
+    its layout is kept (matplotlib's constrained layout, about half the cost of writing a
+    figure, is not done again). Per thread: a Dask worker runs configs in threads.
+    """
+    previous = getattr(_SHARED, "memo", None)
+    _SHARED.memo = {}
+    try:
+        yield
+    finally:
+        _SHARED.memo = previous
+
+
+def _identity(value: Any) -> Any:
+    """A plot argument as a memo key: a number or text by value, a sequence element by
+    element, anything else (a result record) by identity."""
+    if value is None or isinstance(value, bool | int | float | str):
+        return value
+    if isinstance(value, list | tuple):
+        return (type(value).__name__, tuple(_identity(v) for v in value))
+    return ("id", id(value))
+
+
+def shared(plot: P) -> P:
+    """Mark a plot function whose figure :func:`shared_figures` draws once (outside it, the
+    function is called as it is)."""
+    signature = inspect.signature(plot)
+
+    @functools.wraps(plot)
+    def drawn_once(*args: Any, **kwargs: Any) -> Any:
+        memo = getattr(_SHARED, "memo", None)
+        if memo is None:
+            return plot(*args, **kwargs)
+        bound = signature.bind(*args, **kwargs)
+        bound.apply_defaults()
+        key = (plot.__module__, plot.__qualname__) + tuple(
+            (k, _identity(v)) for k, v in bound.arguments.items()
+        )
+        if key in memo:
+            figure = memo[key][0]
+            # written once already (every caller writes the figure it asks for at once): its
+            # axes are where the layout put them, and stay there (no layout engine; the rc
+            # keys that would put one back are held off)
+            import matplotlib
+
+            with matplotlib.rc_context(
+                {"figure.autolayout": False, "figure.constrained_layout.use": False}
+            ):
+                figure.set_layout_engine(None)
+            return figure
+        figure = plot(*args, **kwargs)
+        memo[key] = (figure, bound.arguments)  # the arguments kept: their ids stay theirs
+        return figure
+
+    return drawn_once  # type: ignore[return-value]
 
 
 def with_absorbers(count: int) -> str:

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from dvatool.io.plotting import pyplot_module, wrap_title
+from dvatool.io.plotting import pyplot_module, shared, wrap_title
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -42,6 +42,7 @@ def _dimension(ax, p0, p1, text, *, offset=(0, 0), ha="center", va="center", fon
     )
 
 
+@shared
 def plot_ring_section(design: RingDesign) -> Figure:
     """Dimensioned ring on the axle: axial section (left) and end view (right), in mm."""
     from matplotlib.patches import Circle, Rectangle
@@ -159,6 +160,7 @@ def plot_ring_section(design: RingDesign) -> Figure:
     return fig
 
 
+@shared
 def plot_attenuation_vs_temperature(result: RingResult) -> Figure:
     """Attenuation of each ring's mode (top) and its tuning and loss factor (bottom) vs T."""
     plt = pyplot_module()
@@ -282,6 +284,7 @@ def plot_attenuation_vs_temperature(result: RingResult) -> Figure:
     return fig
 
 
+@shared
 def plot_rings_section(design: RingDesign) -> Figure:
     """Axial section of every ring of a multi-ring absorber side by side on the axle, in mm.
 
@@ -371,6 +374,7 @@ def plot_rings_section(design: RingDesign) -> Figure:
     return fig
 
 
+@shared
 def plot_material_ranking(design: RingDesign) -> Figure:
     """The candidate materials of a selection: worst-case dB and dB at the design T (bars)."""
     import numpy as np

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from dvatool.io.plotting import pyplot_module, wrap_title
+from dvatool.io.plotting import pyplot_module, shared, wrap_title
 from dvatool.sensitivity.report import change_percent
 from dvatool.sensitivity.stations import station_label
 from dvatool.sensitivity.study import nominal_value
@@ -32,6 +32,7 @@ def _design_x(p: Parameter, study: Study) -> float:
     return 0.0 if p.relative else nominal_value(study, p)
 
 
+@shared
 def plot_sweep(sweep: Sweep) -> Figure:
     """Seed Figure 8 analogue: attenuation [dB] vs the parameter's change [%], both metrics,
     with the threshold as a horizontal line and the design point marked."""
@@ -77,6 +78,7 @@ def plot_sweep(sweep: Sweep) -> Figure:
     return fig
 
 
+@shared
 def plot_map(sweep: Sweep) -> Figure:
     """Contour maps of both attenuations over two parameters, the threshold contour in bold
     and the design point marked."""
@@ -134,6 +136,7 @@ def plot_map(sweep: Sweep) -> Figure:
     return fig
 
 
+@shared
 def plot_histogram(result: MonteCarlo, bins: int = 60) -> Figure:
     """Histogram of both attenuations over the Monte Carlo samples, threshold and yield."""
     plt = pyplot_module()
