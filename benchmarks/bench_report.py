@@ -66,6 +66,8 @@ def interleaved(cases: dict, repeat: int) -> dict[str, list[tuple[float, float]]
         for name, make in cases.items():
             with tempfile.TemporaryDirectory() as tmp:
                 runs[name].append(timed(make(Path(tmp))))
+            wall, cpu = runs[name][-1]
+            print(f"  run: {name:36s} wall {wall:7.2f} s  cpu {cpu:7.2f} s", flush=True)
     return runs
 
 
@@ -119,7 +121,8 @@ def main() -> None:
     d = DVATOOL
 
     def batch(*extra: str) -> callable:
-        return lambda t: [[d, "batch", "configs", "--out", str(t), *extra]]
+        # no --timeout: on a loaded machine a config may take longer than the default 600 s
+        return lambda t: [[d, "batch", "configs", "--out", str(t), "--timeout", "0", *extra]]
 
     cases = {
         "batch configs --plots -j 1": batch("-j", "1", "--plots"),
