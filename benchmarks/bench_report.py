@@ -12,9 +12,11 @@ Timed, in one run, each as a fresh process (imports included), the cases interle
   the other with their figures (``design --out``, ``modes``, ``sensitivity --parameter inertia
   --out``, ``sensitivity --monte-carlo 10000 --out``).
 
-Wall clock and CPU time (user + system of the child and of its pool workers): the machine is
-shared, so wall times are noisy and the CPU times are the steadier measure; the load average
-is printed before and after. BLAS threads are pinned to 1.
+Wall clock and CPU time (user + system of the child): the machine is shared, so wall times are
+noisy and the CPU times are the steadier measure; the load average is printed before and
+after. BLAS threads are pinned to 1. With ``--jobs 2`` the configs run in pool workers that the
+forkserver starts, whose CPU time the child's accounting does not hold: those runs are compared
+by wall time only.
 
 The report's figures are then timed apart, in a separate in-process run of ``batch --report
 -j 1``: each report figure's plot function plus matplotlib's SVG writer, timed around
@@ -161,12 +163,15 @@ def main() -> None:
         return f"wall x{aw / bw:.2f}, cpu x{ac / bc:.2f}"
 
     print()
-    for j in ("1", "2"):
-        print(
-            f"batch --report / batch --plots, -j {j}: "
-            f"{ratio(f'batch configs --report -j {j}', f'batch configs --plots -j {j}')}"
-            "   (target: <= 2)"
-        )
+    print(
+        "batch --report / batch --plots, -j 1: "
+        f"{ratio('batch configs --report -j 1', 'batch configs --plots -j 1')}   (target: <= 2)"
+    )
+    (rw, _), (pw, _) = results["batch configs --report -j 2"], results["batch configs --plots -j 2"]
+    print(
+        f"batch --report / batch --plots, -j 2: wall x{rw / pw:.2f} (the workers' CPU time is "
+        "not the child's)   (target: <= 2)"
+    )
     if args.target_only:
         return
     print(
