@@ -77,11 +77,15 @@ def _record(job: Job, status: Status, **extra: Any) -> dict[str, Any]:
 
 
 def _evaluate(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
+    import numpy as np
+
     from dvatool.config import parse_config
+    from dvatool.criteria import evaluate_criteria, overall
+    from dvatool.design.run import numerical_problem
     from dvatool.evaluation import Evaluation
-    from dvatool.io.plotting import shared_figures
     from dvatool.io.problems import ConfigError
     from dvatool.plausibility import plausibility_warnings
+    from dvatool.registry import ANALYSES
 
     try:
         config = parse_config(job.document or {}, job.file)
@@ -93,23 +97,6 @@ def _evaluate(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
         return _error(job, [f"{line} (--strict)" for line in implausible], name)
     seed = {} if job.measurements is None else {"measurements": list(job.measurements)}
     ev = Evaluation(config, job.file, text=job.text or "", seed=seed)
-    both = job.options.plots and job.options.report and job.options.write_files
-    # --plots --report: a figure written as PNG is written as SVG from the same drawing
-    with shared_figures() if both else contextlib.nullcontext():
-        return _evaluated(job, ev, config, implausible)
-
-
-def _evaluated(
-    job: Job, ev: Any, config: Any, implausible: list[str]
-) -> tuple[dict[str, Any], dict[str, bytes]]:
-    import numpy as np
-
-    from dvatool.criteria import evaluate_criteria, overall
-    from dvatool.design.run import numerical_problem
-    from dvatool.io.problems import ConfigError
-    from dvatool.registry import ANALYSES
-
-    name = config.name or ""
     names = job.analyses or tuple(a.name for a in ev.applicable(batch=True))
     warnings: list[str] = implausible
     files: dict[str, bytes] = {}
@@ -186,8 +173,14 @@ def run_config(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
 
 
 def _guarded(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
+    from dvatool.io.plotting import shared_figures
+
+    o = job.options
+    # --plots --report: a figure written as PNG is written as SVG from the same drawing
+    shared = shared_figures() if o.plots and o.report and o.write_files else contextlib.nullcontext()
     try:
-        return _evaluate(job)
+        with shared:
+            return _evaluate(job)
     except ConfigTimeout:
         raise
     except Exception as exc:  # a bug must not stop the batch: report it on one line
