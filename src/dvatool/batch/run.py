@@ -175,9 +175,9 @@ def run_config(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
 def _guarded(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
     from dvatool.io.plotting import shared_figures
 
-    o = job.options
+    both = job.options.plots and job.options.report and job.options.write_files
     # --plots --report: a figure written as PNG is written as SVG from the same drawing
-    shared = shared_figures() if o.plots and o.report and o.write_files else contextlib.nullcontext()
+    shared = shared_figures() if both else contextlib.nullcontext()
     try:
         with shared:
             return _evaluate(job)
