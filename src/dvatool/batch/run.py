@@ -179,8 +179,14 @@ def run_config(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
 
 
 def _guarded(job: Job) -> tuple[dict[str, Any], dict[str, bytes]]:
+    from dvatool.io.plotting import shared_figures
+
+    both = job.options.plots and job.options.report and job.options.write_files
+    # --plots --report: a figure written as PNG is written as SVG from the same drawing
+    shared = shared_figures() if both else contextlib.nullcontext()
     try:
-        return _evaluate(job)
+        with shared:
+            return _evaluate(job)
     except ConfigTimeout:
         raise
     except Exception as exc:  # a bug must not stop the batch: report it on one line
