@@ -21,18 +21,19 @@ from dvatool.cli.common import (
 from dvatool.io.render import OutputFormat
 
 
-def parse_list(text: str, option: str, unit: str) -> list[float]:
-    """``a,b,c`` of positive finite numbers; ValueError with one line."""
+def parse_list(text: str, option: str, unit: str, *, zero: bool = False) -> list[float]:
+    """``a,b,c`` of positive finite numbers (``zero``: or 0); ValueError with one line."""
+    what = "speeds >= 0" if zero else "positive numbers"
     values = []
     for part in text.split(","):
         try:
             v = float(part)
         except ValueError:
             raise ValueError(
-                f"{option}: expected positive numbers in {unit} separated by commas (got {text!r})"
+                f"{option}: expected {what} in {unit} separated by commas (got {text!r})"
             ) from None
-        if not 0.0 < v < float("inf"):
-            raise ValueError(f"{option}: expected positive numbers in {unit} (got {part!r})")
+        if not (0.0 <= v if zero else 0.0 < v) or not v < float("inf"):
+            raise ValueError(f"{option}: expected {what} in {unit} (got {part!r})")
         values.append(v)
     return values
 

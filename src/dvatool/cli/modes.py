@@ -94,7 +94,9 @@ def modes(
     if speed is not None:
         problems = [] if bending else ["--speed: needs --bending (the whirl of the bending modes)"]
         try:
-            speeds = _speeds(speed)
+            from dvatool.cli.diagnose import parse_list
+
+            speeds = parse_list(speed, "--speed", "m/s", zero=True)
         except ValueError as exc:
             problems.append(str(exc))
         if problems:
@@ -134,22 +136,6 @@ def modes(
 
 MAX_PLAUSIBLE_SPEED = 100.0  # m/s (360 km/h): a faster --speed is warned about
 WHIRL_MODES = 4  # bending modes whirled without --count
-
-
-def _speeds(text: str) -> list[float]:
-    """``--speed V[,V...]``: finite speeds >= 0 [m/s] (0: at rest). ValueError, one line."""
-    out = []
-    for part in text.split(","):
-        try:
-            v = float(part)
-        except ValueError:
-            raise ValueError(
-                f"--speed: expected speeds >= 0 in m/s separated by commas (got {text!r})"
-            ) from None
-        if not 0.0 <= v < float("inf"):
-            raise ValueError(f"--speed: expected speeds >= 0 in m/s (got {part!r})")
-        out.append(v)
-    return out
 
 
 def _bending(ev, file, format, count, max_frequency, out, plot_format, speeds=()) -> None:

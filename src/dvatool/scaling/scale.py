@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from dvatool.config import parse_config
+from dvatool.io.csvtext import is_float
 from dvatool.io.problems import ConfigError, Problem, key_path, show_value
 from dvatool.io.render import to_json
 from dvatool.io.toml import read_toml, toml_text
@@ -253,7 +254,7 @@ def scale_csv_text(text: str, factor: float, *, file: str = "<csv>", source: str
     problems = [
         Problem(f"column {name!r}", "no scaling exponent for this column (dvatool scale --explain)")
         for i, (name, rule) in enumerate(zip(header, rules, strict=True))
-        if rule is None and any(_is_float(row[i]) for row in body if i < len(row))
+        if rule is None and any(is_float(row[i]) for row in body if i < len(row))
     ]
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
@@ -280,14 +281,6 @@ def scale_csv_text(text: str, factor: float, *, file: str = "<csv>", source: str
     if problems:
         raise ConfigError(file, problems)
     return f"# {provenance_text(source or file, e)}\n" + out.getvalue()
-
-
-def _is_float(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def provenance_text(source: str, factor: float) -> str:
