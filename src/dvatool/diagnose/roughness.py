@@ -50,6 +50,7 @@ HALF_BAND = 2.0 ** (1.0 / 6.0)
 SEGMENT_BINS_MIN = 8  # a peak lies at least 8 bins above zero wavenumber (lambda <= L_seg / 8)
 GAP_BINS = 2  # bins on each side of a bin left out of its background (Hann main lobe)
 LEAST_BINS = 6  # bins on each side at least in a bin's background
+MEDIAN_SAMPLES = 2001  # bins at most in one background median (a longer window is strided)
 SPLIT_DB = 3.0  # two maxima in one region above the threshold are two peaks when the dip
 # between them is this much below the lower one [dB]
 SIDELOBE_DB = 25.0  # a maximum within SIDELOBE_BINS of a stronger one and this much lower is
@@ -297,7 +298,10 @@ def background_median(
     """The background of ``s`` at each bin: the median over nu / ratio ... nu ratio, leaving
     out the ``gap`` bins on each side of the bin itself (a Hann line's main lobe, so that a
     peak does not raise its own background), and widened to at least ``least`` bins on each
-    side where the octave window holds fewer (low wavenumbers). [unit of s]"""
+    side where the octave window holds fewer (low wavenumbers). A window of more than
+    :data:`MEDIAN_SAMPLES` bins (a long record's high wavenumbers) takes every k-th of them:
+    the median of thousands of chi^2 estimates is the same to a fraction of a dB, and the cost
+    stays linear in the record's length. [unit of s]"""
     out = np.full_like(s, np.nan)
     n = nu.size
     lo = np.searchsorted(nu, nu / ratio, side="left")
@@ -308,6 +312,8 @@ def background_median(
         left = s[max(a, 1) : max(i - gap, 1)]
         right = s[min(i + gap + 1, n) : min(b, n)]
         window = np.concatenate([left, right])
+        if window.size > MEDIAN_SAMPLES:  # a long record's wide window: every k-th bin
+            window = window[:: -(-window.size // MEDIAN_SAMPLES)]
         if window.size:
             out[i] = np.median(window)
     return out

@@ -540,7 +540,8 @@ class RingReport:
         columns += [Column(f"db_{s}", f"{s} [dB]", ".2f") for s in stations]
         return Table(
             f"Attenuation, worst of {', '.join(stations)}, {r.temperature:g} °C (rings as "
-            "realised; sized and swept over temperature at the first station)",
+            "realised; sized and swept over temperature at the worst of the stations; the "
+            "equal-peak ideal at the station where the ring is worst)",
             columns,
             rows,
             name="modes",
