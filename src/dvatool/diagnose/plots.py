@@ -59,6 +59,22 @@ def _mark_mechanisms(ax: Any, result: DiagnoseResult, speed: float, lo: float, h
         last = (lam, crowded)
 
 
+def _number_peaks(ax: Any, peaks: Any, heights: Any, rise: float) -> None:
+    """Each peak's number (as in the table) at its wavelength [m] and height, ``rise`` points
+    above it."""
+    for k, (p, y) in enumerate(zip(peaks, heights, strict=True)):
+        ax.annotate(
+            str(k + 1),
+            (p.wavelength_m, float(y)),
+            xytext=(0, rise),
+            textcoords="offset points",
+            ha="center",
+            fontsize=9,
+            color="tab:red",
+            weight="bold",
+        )
+
+
 def _over(speed: float) -> Any:
     """x -> speed / x (wavelength [m] <-> frequency [Hz]), 0 -> inf without a warning."""
 
@@ -121,32 +137,16 @@ def plot_roughness(result: DiagnoseResult) -> Any:
         )
         ax2.axvspan(*rough.wavelength_range_m, color="0.9", zorder=-1, label="searched")
         ax2.set_ylabel("PSD [dB re 1 µm² m]")
-        for k, p in enumerate(rough.peaks):
-            y = float(
-                np.interp(1.0 / p.wavelength_m, nu, 10 * np.log10(np.maximum(s, 1e-300) / ref))
-            )
-            ax2.annotate(
-                str(k + 1),
-                (p.wavelength_m, y),
-                xytext=(0, 4),
-                textcoords="offset points",
-                ha="center",
-                fontsize=9,
-                color="tab:red",
-                weight="bold",
-            )
-    for k, p in enumerate(rough.peaks):
-        y = float(np.interp(np.log(p.wavelength_m), np.log(lam_b[::-1]), lev_b[::-1]))
-        ax.annotate(
-            str(k + 1),
-            (p.wavelength_m, y),
-            xytext=(0, 5),
-            textcoords="offset points",
-            ha="center",
-            fontsize=9,
-            color="tab:red",
-            weight="bold",
+        psd_db = 10 * np.log10(np.maximum(s, 1e-300) / ref)
+        _number_peaks(
+            ax2, rough.peaks, [np.interp(1.0 / p.wavelength_m, nu, psd_db) for p in rough.peaks], 4
         )
+    _number_peaks(
+        ax,
+        rough.peaks,
+        [np.interp(np.log(p.wavelength_m), np.log(lam_b[::-1]), lev_b[::-1]) for p in rough.peaks],
+        5,
+    )
     for a in axes:
         a.set_xscale("log")
         a.set_xlim(hi, lo)
