@@ -61,7 +61,8 @@ from dvatool.simulate.kernel import run_steps
 nz, nc = 8, 2
 v = np.zeros(nc)
 p = KernelParams(np.zeros((nc, nz)), v, v + 1, 5.0, v + 1, v, 0.0, 0.01, v, v + 1,
-                 np.zeros((nc, 3, 5)), np.zeros((nc, 3, 5)), v, v, v + 1)
+                 np.zeros((nc, 3, 5)), np.zeros((nc, 3, 5)), v, v, v + 1,
+                 np.zeros((nc, nz)), v, False)
 run_steps(np.zeros(nz), np.zeros(11), 1, np.zeros((11, nz)), np.eye(nz), np.zeros((nz, nc)),
           np.zeros((nz, nc)), p, kernel=sys.argv[1])
 """
