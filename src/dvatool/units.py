@@ -14,6 +14,7 @@ scales as e, a mass as e³ and a time as e).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 
@@ -22,6 +23,9 @@ class Dimension:
     """A physical dimension by its SI base powers m^length kg^mass s^time.
 
     ``count`` marks integers that number things (elements, mode numbers): never scaled.
+    ``decibel`` marks a level 20 log10(q / q_ref) of a quantity q of these base powers (a
+    roughness level in dB re 1 um): scaling adds 20 n log10 e to it instead of multiplying
+    it by e^n (:meth:`shift_db`).
     """
 
     name: str
@@ -30,6 +34,7 @@ class Dimension:
     mass: int = 0
     time: int = 0
     count: bool = False
+    decibel: bool = False
 
     @property
     def exponent(self) -> int:
@@ -37,8 +42,14 @@ class Dimension:
         return self.length + 3 * self.mass + self.time
 
     def factor(self, e: float) -> float:
-        """The multiplier e^n of this dimension for length factor ``e``. [-]"""
-        return float(e) ** self.exponent
+        """The multiplier e^n of this dimension for length factor ``e`` (1 for a level, which
+        is shifted instead: :meth:`shift_db`). [-]"""
+        return 1.0 if self.decibel else float(e) ** self.exponent
+
+    def shift_db(self, e: float) -> float:
+        """What scaling adds to a level of this dimension, 20 n log10 e (0 unless
+        ``decibel``). [dB]"""
+        return 20.0 * self.exponent * math.log10(float(e)) if self.decibel else 0.0
 
 
 # The named dimensions of the quantities in dvatool's files (input, results, tables)
@@ -69,6 +80,8 @@ LOSS_FACTOR = Dimension("loss factor", "-")
 INERTIA_RATIO = Dimension("inertia ratio", "-")
 ANGLE = Dimension("angle", "deg")
 LEVEL = Dimension("level", "dB")
+# a roughness level 20 log10(r / 1 um) (EN 15610, ISO 3095): the roughness r is a length
+ROUGHNESS_LEVEL = Dimension("roughness level re 1 µm", "dB", length=1, decibel=True)
 RELATIVE = Dimension("relative change (factor)", "-")
 COUNT = Dimension("count, not scaled", "-", count=True)
 BENDING_STIFFNESS = Dimension("bending stiffness EI", "N m²", mass=1, length=3, time=-2)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import tomllib
 from pathlib import Path
 
@@ -185,7 +186,9 @@ def test_csv_other_than_receptance_is_refused(tmp_path):
     assert r.exit_code == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1
-    assert lines[0].startswith(f"error: {src}: not a receptance table (columns frequency_hz, ")
+    assert lines[0].startswith(
+        f"error: {src}: not a receptance table or a roughness file (columns frequency_hz, "
+    )
 
 
 def test_csv_unknown_numeric_column_is_refused_text_column_kept(tmp_path):
@@ -218,7 +221,11 @@ def test_explain_formats(fmt):
             "unit": "N m/rad",
             "exponent": 3,
             "factor": 0.25**3,
+            "shift_db": None,
         }
+        row = next(k for k in data["keys"] if k["key"] == "level_db")
+        assert row["factor"] is None
+        assert row["shift_db"] == pytest.approx(20 * math.log10(0.25), rel=1e-15)
     elif fmt == "csv":
         assert "wheelset.modes[].modal_inertia,polar inertia,kg m²,5,0.0009765625" in r.stdout
     else:
@@ -230,7 +237,7 @@ def test_explain_without_factor_has_no_factor_column():
     assert r.exit_code == 0
     data = json.loads(r.stdout)
     assert data["length_factor"] is None
-    assert all(k["factor"] is None for k in data["keys"])
+    assert all(k["factor"] is None and k["shift_db"] is None for k in data["keys"])
 
 
 def test_out_under_a_file_is_exit_2_and_one_line(tmp_path):
@@ -241,3 +248,41 @@ def test_out_under_a_file_is_exit_2_and_one_line(tmp_path):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "is a file, not a folder" in lines[0]
     assert (tmp_path / "a_file").read_text() == "x"
+
+
+ROUGHNESS = Path(__file__).resolve().parents[2] / "examples" / "roughness"
+
+
+@pytest.mark.parametrize(
+    ("name", "header", "shift"),
+    [
+        ("metro_low_rail.csv", "distance_m,roughness_m", False),
+        ("metro_low_rail_bands.csv", "wavelength_m,level_db", True),
+    ],
+)
+def test_roughness_files_scaled(tmp_path, name, header, shift):
+    """A roughness record: both columns are lengths (x e); a band spectrum: wavelengths x e,
+    levels re 1 um + 20 log10 e (physics.md §5: the roughness is a length)."""
+    src = ROUGHNESS / name
+    r = run("-e", "1/4", str(src))
+    assert r.exit_code == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert lines[0] == f"# scaled by dvatool scale from {src}, length factor e = 0.25"
+    assert lines[1] == header
+    data = [line for line in src.read_text().splitlines() if line and not line.startswith("#")]
+    assert len(data) - 1 == len(lines) - 2
+    for a, b in zip(data[1:], lines[2:], strict=True):
+        (xa, ya), (xb, yb) = ([float(v) for v in row.split(",")] for row in (a, b))
+        assert xb == pytest.approx(xa / 4, rel=1e-14)
+        if shift:
+            assert yb == pytest.approx(ya + 20 * math.log10(0.25), abs=1e-12)
+        else:
+            assert yb == pytest.approx(ya / 4, rel=1e-14)
+
+
+def test_roughness_column_names_matched_as_the_reader_does(tmp_path):
+    src = tmp_path / "r.csv"
+    src.write_text(" Distance_m , Roughness_m\n0.0,1e-6\n0.002,2e-6\n")
+    r = run("-e", "4", str(src))
+    assert r.exit_code == 0, r.stderr
+    assert r.stdout.splitlines()[2:] == ["0.0,4e-06", "0.008,8e-06"]

@@ -287,10 +287,15 @@ def test_every_numeric_result_key_has_an_exponent_and_no_json_rule_is_stale():
     assert not ({r.key for r in table.rules} - used), "JSON rules no result uses"
 
 
-def test_receptance_csv_columns_have_exponents():
+def test_csv_columns_have_exponents():
+    """The CSV scope is the receptance table's columns and the roughness files' (both forms
+    that ``dvatool diagnose --roughness`` reads), nothing else."""
+    from dvatool.diagnose.roughness import FORMS
+
     report = DesignReport(run_design(load_config(CONFIGS / "ltn_inrets_bench.toml")))
     headers = {c.header for c in report.receptance_table(points=5).columns}
-    assert headers == {r.key for r in TABLE.scope("csv").rules}
+    roughness = {c for cols in FORMS.values() for c in cols}
+    assert headers | roughness == {r.key for r in TABLE.scope("csv").rules}
 
 
 def test_defaults_that_scale_are_written_out():

@@ -34,7 +34,8 @@ def scale(
     file: Annotated[
         Path | None,
         typer.Argument(
-            help="Input TOML, design/modes results JSON or receptance CSV.", show_default=False
+            help="Input TOML, design/modes results JSON, receptance or roughness CSV.",
+            show_default=False,
         ),
     ] = None,
     factor: Annotated[

@@ -117,11 +117,43 @@ def pinned_pinned_frequency_hz(rail: Any, spacing: float) -> float:
     return float(np.sqrt(w2) / TWO_PI)
 
 
+P2_GRID = (20.0, 250.0, 1200)  # the grid's anchor and spacing: 20 Hz, 1199 steps to 250 Hz
+P2_SPAN = 4.0  # the search spans f_est / 4 ... 4 f_est
+
+
+def p2_estimate_hz(model: Any) -> float:
+    """The P2 resonance's order of magnitude, ``sqrt(k / m) / (2 pi)``: the unsprung mass m at
+    the contact (for a flexible wheelset, the shaft line's translational mass per contact) on
+    the track's static stiffness in series with the contact's, ``k = 1 / (R_zz^rail(0) +
+    1 / k_c)`` (Knothe & Grassie, Vehicle System Dynamics 22 (1993): the unsprung mass on the
+    track's stiffness). It scales as 1/e with the rig (physics.md §5), so the search does. [Hz]"""
+    k = 1.0 / (
+        abs(model.rail_vertical(np.array([TWO_PI * 1e-3]))[0]) + 1.0 / model.contact.stiffness
+    )
+    if model.flexible is not None:
+        mass = model.flexible.line.mass
+        w = np.arange(0, mass.shape[0], 2)  # the translational (w) DOFs
+        m = float(mass[np.ix_(w, w)].sum()) / max(len(model.contacts), 1)
+    else:
+        m = model.unsprung_mass + model.added_unsprung.get(model.station, 0.0)
+    return float(np.sqrt(k / m) / TWO_PI)
+
+
 def p2_frequency_hz(model: Any) -> float | None:
     """The P2 resonance: the lowest local maximum of the wheel-rail contact force per unit
-    roughness, ``|1 / (R_zz^wheel + R_zz^rail + 1 / k_c)|``, between 20 and 250 Hz (the
-    unsprung mass on the track's stiffness), at the first contact; None if there is none. [Hz]"""
-    f = np.geomspace(20.0, 250.0, 1200)
+    roughness, ``|1 / (R_zz^wheel + R_zz^rail + 1 / k_c)|``, between a quarter and four times
+    :func:`p2_estimate_hz` (the unsprung mass on the track's stiffness: at full scale about
+    20-250 Hz, at a quarter-scale rig 4 x that), at the first contact; None if there is none.
+    The grid is log-spaced and anchored at 20 Hz (1,200 points from 20 to 250 Hz), so a
+    resonance is found on the same grid points at every scale that has them. [Hz]"""
+    f0, f1, n = P2_GRID
+    lo, step = np.log10(f0), (np.log10(f1) - np.log10(f0)) / (n - 1)  # as np.geomspace
+    est = p2_estimate_hz(model)
+    if not np.isfinite(est) or est <= 0.0:
+        return None
+    k0 = np.floor((np.log10(est / P2_SPAN) - lo) / step)
+    k1 = np.ceil((np.log10(est * P2_SPAN) - lo) / step)
+    f = 10.0 ** (lo + np.arange(k0, k1 + 1) * step)
     w = TWO_PI * f
     force = np.abs(1.0 / (model.vertical(w) + 1.0 / model.contact.stiffness))
     peaks = np.flatnonzero((force[1:-1] > force[:-2]) & (force[1:-1] >= force[2:])) + 1

@@ -10,9 +10,9 @@ to documents and :mod:`dvatool.scaling.report` prints it (``dvatool scale --expl
 
 :data:`SCALING_TABLE` is the ONE table giving the dimension (hence the power of e) of every
 numeric key of the input file (``toml``), of the JSON results (``json``: ``dvatool design``
-and ``dvatool modes`` with ``--format json``) and of the receptance CSV columns (``csv``). A
-numeric key missing from it is an error, never left unscaled. Its input half is derived from
-the schema: each numeric field of :class:`dvatool.config.Config` declares its
+and ``dvatool modes`` with ``--format json``) and of the CSV columns (``csv``: receptance tables,
+roughness files). A numeric key missing from it is an error, never left unscaled. Its input half
+is derived from the schema: each numeric field of :class:`dvatool.config.Config` declares its
 :class:`~dvatool.units.Quantity` on the field (docs/architecture.md "Field metadata"), and
 ``tests/unit/test_field_metadata.py`` fails for a field that declares none. The result halves
 are :data:`RESULT_RULES` here: to add a result key, one line, ``Rule(scope, "list[].key",
@@ -54,6 +54,7 @@ from dvatool.units import (
     MASS,
     RATIO,
     ROTATIONAL_RECEPTANCE,
+    ROUGHNESS_LEVEL,
     SHAPE,
     SPEED,
     TIME,
@@ -66,7 +67,7 @@ Scope = Literal["toml", "json", "csv"]
 SCOPE_TEXT = {
     "toml": "input file (TOML)",
     "json": "results (JSON)",
-    "csv": "receptance (CSV)",
+    "csv": "receptance or roughness (CSV)",
 }
 
 # --------------------------------------------------------------------------------------------
@@ -259,6 +260,11 @@ RESULT_RULES: tuple[Rule, ...] = (
     Rule("csv", "phase_without_deg", ANGLE),
     Rule("csv", "magnitude_with_m_per_n", LINEAR_RECEPTANCE),
     Rule("csv", "phase_with_deg", ANGLE),
+    # --- inputs: the roughness files of dvatool diagnose --roughness (column names) ----------
+    Rule("csv", "distance_m", LENGTH),
+    Rule("csv", "roughness_m", LENGTH),
+    Rule("csv", "wavelength_m", LENGTH),
+    Rule("csv", "level_db", ROUGHNESS_LEVEL),
 )
 
 # JSON keys holding provenance, copied (and replaced) rather than scaled.

@@ -53,10 +53,12 @@ def check_factor(factor: float) -> float:
 
 
 def scale_value(value: int | float, dimension: Dimension, factor: float) -> int | float:
-    """``value * e^n`` to 15 significant digits; counts and dimensionless values are returned
-    unchanged (type kept)."""
+    """``value * e^n`` to 15 significant digits (a level in dB: ``value + 20 n log10 e``);
+    counts and dimensionless values are returned unchanged (type kept)."""
     if dimension.exponent == 0:
         return value
+    if dimension.decibel:
+        return float(f"{float(value) + dimension.shift_db(factor):.15g}")
     # 15 significant digits: readable files (0.225, not 0.22499999999999998), and still
     # 1e-15 relative, far inside the 1e-12 of a round trip
     return float(f"{float(value) * dimension.factor(factor):.15g}")
@@ -87,7 +89,8 @@ def scale_tree(
             )
             return node
         scaled = scale_value(node, rule.dimension, factor)
-        if not math.isfinite(scaled) or (scaled == 0.0) != (node == 0):
+        zero_moved = not rule.dimension.decibel and (scaled == 0.0) != (node == 0)
+        if not math.isfinite(scaled) or zero_moved:
             problems.append(
                 Problem(
                     key_path(loc),
@@ -232,10 +235,14 @@ def scale_result_document(
 
 
 def scale_csv_text(text: str, factor: float, *, file: str = "<csv>", source: str = "") -> str:
-    """A CSV table with a header row (``receptance.csv``) scaled column by column.
+    """A CSV table with a header row scaled column by column: ``receptance.csv`` of ``dvatool
+    design --out``, or a roughness file of ``dvatool diagnose --roughness`` (a record
+    ``distance_m, roughness_m``: both lengths, x e; a band spectrum ``wavelength_m, level_db``:
+    the wavelengths x e, the levels re 1 um + 20 log10 e, as the roughness is a length).
 
     Lines starting with ``#`` are dropped and replaced by one provenance comment line. Columns
-    of text are copied; a numeric column without a rule is an error.
+    of text are copied; a numeric column without a rule is an error. Column names are matched
+    as the readers match them (case and surrounding blanks ignored).
     """
     e = check_factor(factor)
     lines = [line for line in text.splitlines() if line.strip() and not line.startswith("#")]
@@ -244,12 +251,18 @@ def scale_csv_text(text: str, factor: float, *, file: str = "<csv>", source: str
         raise ConfigError(file, [Problem("", "no header row")])
     header, body = rows[0], rows[1:]
     table = TABLE.scope("csv")
-    rules = [table.lookup((name,)) for name in header]
+    rules = [table.lookup((name.strip().lower(),)) for name in header]
     if all(rule is None for rule in rules):
         known = ", ".join(r.key for r in table.rules)
         raise ConfigError(
             file,
-            [Problem("", f"not a receptance table (columns {known}); scale the JSON results")],
+            [
+                Problem(
+                    "",
+                    f"not a receptance table or a roughness file (columns {known}); "
+                    "scale the JSON results",
+                )
+            ],
         )
     problems = [
         Problem(f"column {name!r}", "no scaling exponent for this column (dvatool scale --explain)")
@@ -344,7 +357,8 @@ def scaled_text(file: Path, factor: float) -> tuple[str, str]:
                 Problem(
                     "",
                     f"unknown file type {show_value(file.suffix or '(none)')}: expected .toml "
-                    "(input), .json (design or modes results) or .csv (receptance)",
+                    "(input), .json (design or modes results) or .csv (receptance or "
+                    "roughness)",
                 )
             ],
         )
