@@ -21,8 +21,21 @@ if TYPE_CHECKING:
 WIDE_BAND_HZ = (10.0, 2000.0)  # Figures 1 and 2: track, P2, sleeper and contact resonances
 
 
-def _wide_grid(points: int = 1500) -> np.ndarray:
-    return np.geomspace(*WIDE_BAND_HZ, points)
+def wide_band_hz(model) -> tuple[float, float]:
+    """Figures 1 and 2's band: 10-2000 Hz at full scale (seed Figures 1 and 2), widened upwards
+    to 24 x the P2 estimate and 1.5 x the pinned-pinned frequency of a discrete track, so that a
+    scaled rig (frequencies 1/e, physics.md §5) shows the same resonances. [Hz]"""
+    from dvatool.corrugation.run import p2_estimate_hz
+    from dvatool.corrugation.track import pinned_pinned_frequency_hz
+
+    hi = max(WIDE_BAND_HZ[1], 24.0 * p2_estimate_hz(model))
+    if model.track_model == "discrete":
+        hi = max(hi, 1.5 * pinned_pinned_frequency_hz(model.rail, model.support.spacing))
+    return WIDE_BAND_HZ[0], float(hi)
+
+
+def _wide_grid(model, points: int = 1500) -> np.ndarray:
+    return np.geomspace(*wide_band_hz(model), points)
 
 
 def track_with_wheel(result: CorrugationResult, omega: np.ndarray, position: float | None = None):
@@ -39,7 +52,7 @@ def track_with_wheel(result: CorrugationResult, omega: np.ndarray, position: flo
 def plot_track_receptance(result: CorrugationResult) -> Figure:
     """Seed Figure 1: track vertical receptance without and with the unsprung mass."""
     plt = pyplot_module()
-    f = _wide_grid()
+    f = _wide_grid(result.model)
     w = TWO_PI * f
     m = result.model
     fig, ax = plt.subplots(figsize=(8.0, 4.6), layout="constrained")
@@ -74,7 +87,7 @@ def plot_track_receptance(result: CorrugationResult) -> Figure:
 def plot_contact_force(result: CorrugationResult) -> Figure:
     """Seed Figure 2: normalised contact force N/(k_c z) and relative displacement u_z/z."""
     plt = pyplot_module()
-    f = _wide_grid()
+    f = _wide_grid(result.model)
     w = TWO_PI * f
     m = result.model
     kc = m.contact.stiffness

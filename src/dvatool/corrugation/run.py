@@ -724,3 +724,21 @@ def _bands(f: np.ndarray, flags: np.ndarray) -> str:
         return ""
     groups = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
     return ", ".join(f"{f[g[0]]:.1f}-{f[g[-1]]:.1f} Hz" for g in groups)
+
+
+def p2_estimate_hz(model: CorrugationModel) -> float:
+    """The P2 resonance's order of magnitude, ``sqrt(k / m) / (2 pi)``: the unsprung mass m at
+    the contact (for a flexible wheelset, the shaft line's translational mass per contact) on
+    the track's static stiffness in series with the contact's, ``k = 1 / (R_zz^rail(0) +
+    1 / k_c)`` (Knothe & Grassie, Vehicle System Dynamics 22 (1993): the unsprung mass on the
+    track's stiffness). It scales as 1/e with the rig (physics.md §5), so the search does. [Hz]"""
+    k = 1.0 / (
+        abs(model.rail_vertical(np.array([TWO_PI * 1e-3]))[0]) + 1.0 / model.contact.stiffness
+    )
+    if model.flexible is not None:
+        mass = model.flexible.line.mass
+        w = np.arange(0, mass.shape[0], 2)  # the translational (w) DOFs
+        m = float(mass[np.ix_(w, w)].sum()) / max(len(model.contacts), 1)
+    else:
+        m = model.unsprung_mass + model.added_unsprung.get(model.station, 0.0)
+    return float(np.sqrt(k / m) / TWO_PI)

@@ -289,3 +289,19 @@ def finite_beam_receptance(
         reactions = np.linalg.solve(a, -kk * green(x))
         out[i] = green(np.zeros(())) + green(x) @ reactions
     return out
+
+
+def pinned_pinned_frequency_hz(rail: Rail, spacing: float) -> float:
+    """First pinned-pinned frequency of a rail on supports ``spacing`` [m] apart: the free
+    rail's bending wave of half-wavelength d, k = pi / d (Euler-Bernoulli
+    ``omega^2 = EI k^4 / m``; Timoshenko the lower root of ``(rho I m / kGA) omega^4 - (m +
+    rho I k^2 + EI k^2 m / kGA) omega^2 + EI k^4 = 0``, Thompson 2009 §3.2). [Hz]"""
+    k = np.pi / spacing
+    ei, m = rail.bending_stiffness, rail.mass
+    if rail.shear_stiffness is None:
+        return float(np.sqrt(ei * k**4 / m) / (2.0 * np.pi))
+    a = rail.rotary_inertia * m / rail.shear_stiffness
+    b = m + rail.rotary_inertia * k**2 + ei * k**2 * m / rail.shear_stiffness
+    c = ei * k**4
+    w2 = (b - np.sqrt(b * b - 4 * a * c)) / (2 * a) if a > 0 else c / b
+    return float(np.sqrt(w2) / (2.0 * np.pi))

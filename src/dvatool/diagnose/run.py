@@ -25,6 +25,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from dvatool.corrugation.run import p2_estimate_hz
+from dvatool.corrugation.track import pinned_pinned_frequency_hz
 from dvatool.model.wheelset import TWO_PI
 
 if TYPE_CHECKING:
@@ -101,42 +103,8 @@ class DiagnoseResult:
         return [] if self.roughness is None else list(self.roughness.slips)
 
 
-def pinned_pinned_frequency_hz(rail: Any, spacing: float) -> float:
-    """First pinned-pinned frequency of a rail on supports ``spacing`` [m] apart: the free
-    rail's bending wave of half-wavelength d, k = pi / d (Euler-Bernoulli
-    ``omega^2 = EI k^4 / m``; Timoshenko the lower root of ``(rho I m / kGA) omega^4 - (m +
-    rho I k^2 + EI k^2 m / kGA) omega^2 + EI k^4 = 0``, Thompson 2009 §3.2). [Hz]"""
-    k = np.pi / spacing
-    ei, m = rail.bending_stiffness, rail.mass
-    if rail.shear_stiffness is None:
-        return float(np.sqrt(ei * k**4 / m) / TWO_PI)
-    a = rail.rotary_inertia * m / rail.shear_stiffness
-    b = m + rail.rotary_inertia * k**2 + ei * k**2 * m / rail.shear_stiffness
-    c = ei * k**4
-    w2 = (b - np.sqrt(b * b - 4 * a * c)) / (2 * a) if a > 0 else c / b
-    return float(np.sqrt(w2) / TWO_PI)
-
-
 P2_GRID = (20.0, 250.0, 1200)  # the grid's anchor and spacing: 20 Hz, 1199 steps to 250 Hz
 P2_SPAN = 4.0  # the search spans f_est / 4 ... 4 f_est
-
-
-def p2_estimate_hz(model: Any) -> float:
-    """The P2 resonance's order of magnitude, ``sqrt(k / m) / (2 pi)``: the unsprung mass m at
-    the contact (for a flexible wheelset, the shaft line's translational mass per contact) on
-    the track's static stiffness in series with the contact's, ``k = 1 / (R_zz^rail(0) +
-    1 / k_c)`` (Knothe & Grassie, Vehicle System Dynamics 22 (1993): the unsprung mass on the
-    track's stiffness). It scales as 1/e with the rig (physics.md §5), so the search does. [Hz]"""
-    k = 1.0 / (
-        abs(model.rail_vertical(np.array([TWO_PI * 1e-3]))[0]) + 1.0 / model.contact.stiffness
-    )
-    if model.flexible is not None:
-        mass = model.flexible.line.mass
-        w = np.arange(0, mass.shape[0], 2)  # the translational (w) DOFs
-        m = float(mass[np.ix_(w, w)].sum()) / max(len(model.contacts), 1)
-    else:
-        m = model.unsprung_mass + model.added_unsprung.get(model.station, 0.0)
-    return float(np.sqrt(k / m) / TWO_PI)
 
 
 def p2_frequency_hz(model: Any) -> float | None:
