@@ -170,8 +170,13 @@ def test_roughness_band_spectrum_warns_of_its_resolution():
     assert r.exit_code == 0, r.output
     d = json.loads(r.stdout)
     assert d["roughness"]["form"] == "spectrum"
-    top = d["wavelengths"][0]["candidates"][0]
-    assert (top["kind"], top["mode"]) == ("torsion", 1)
+    first = d["wavelengths"][0]
+    # 62.6 Hz +-12 %: torsion 1's growth peak (59.7 Hz, +4.8 %) and bending 1's backward whirl
+    # at 10 m/s (65.5 Hz, -4.5 %) are both within the band's resolution: said, not hidden
+    near = {(c["kind"], c["mode"]) for c in first["candidates"] if abs(c["offset"]) < 0.12}
+    assert {("torsion", 1), ("bending-symmetric", 1)} <= near
+    assert first["verdict"].startswith("Attribution uncertain: within this peak's ±12.2 % ")
+    assert "torsion mode 1 (+4.8 %)" in first["verdict"]
     assert "band spectrum fixes a wavelength to ±12 %" in r.stderr
 
 

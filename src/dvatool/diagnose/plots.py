@@ -22,27 +22,42 @@ KIND_STYLE = {
 }
 
 
-def _mechanisms(result: DiagnoseResult) -> list[tuple[str, int | None, float]]:
-    """(kind, mode, frequency [Hz]) of every candidate of the roughness peaks, once each."""
-    seen: dict[tuple[str, int | None], float] = {}
+def _mechanisms(result: DiagnoseResult) -> list[tuple[str, int | None, float, float]]:
+    """(kind, mode, lower, upper frequency [Hz]) of every candidate of the roughness peaks,
+    once each: one frequency (lower = upper), or a bending mode at speed from its backward to
+    its forward whirl."""
+    seen: dict[tuple[str, int | None], tuple[float, float]] = {}
     for d in result.diagnoses:
         if d.source != "roughness":
             continue
         for c in d.candidates:
-            seen.setdefault((c.kind, c.mode), c.reference_frequency_hz)
-    return [(k, m, f) for (k, m), f in seen.items()]
+            if c.whirl is not None:
+                pair = (float(c.whirl_backward_hz), float(c.whirl_forward_hz))
+            else:
+                pair = (c.reference_frequency_hz, c.reference_frequency_hz)
+            seen.setdefault((c.kind, c.mode), pair)
+    return [(k, m, f0, f1) for (k, m), (f0, f1) in seen.items()]
 
 
 def _mark_mechanisms(ax: Any, result: DiagnoseResult, speed: float, lo: float, hi: float) -> None:
-    """Each candidate's wavelength V / f dashed and named; a name within 5 % of the previous
-    one's wavelength goes to the top of the axes instead of the bottom (no overlap)."""
+    """Each candidate's wavelength V / f dashed and named (a bending mode at speed: the span
+    between its backward and forward whirls, shaded, dashed at both ends); a name within 5 % of
+    the previous one's wavelength goes to the top of the axes instead of the bottom (no
+    overlap)."""
     shown = sorted(
-        (speed / f, kind, mode) for kind, mode, f in _mechanisms(result) if lo <= speed / f <= hi
+        (speed / np.sqrt(f0 * f1), kind, mode, speed / f1, speed / f0)
+        for kind, mode, f0, f1 in _mechanisms(result)
+        if lo <= speed / np.sqrt(f0 * f1) <= hi
     )
     last = None
-    for lam, kind, mode in shown:
+    for lam, kind, mode, lam0, lam1 in shown:
         colour, label = KIND_STYLE.get(kind, ("grey", kind))
-        ax.axvline(lam, color=colour, ls="--", lw=0.9, alpha=0.8)
+        if lam1 > lam0:
+            ax.axvspan(lam0, lam1, color=colour, alpha=0.18, lw=0)
+            for x in (lam0, lam1):
+                ax.axvline(x, color=colour, ls="--", lw=0.6, alpha=0.8)
+        else:
+            ax.axvline(lam, color=colour, ls="--", lw=0.9, alpha=0.8)
         crowded = last is not None and abs(np.log(lam / last[0])) < 0.05 and not last[1]
         ax.annotate(
             label + ("" if mode is None else f" {mode}"),
@@ -162,7 +177,8 @@ def plot_roughness(result: DiagnoseResult) -> Any:
         wrap_title(
             ax,
             f"Measured roughness {Path(rough.file).name}: peaks numbered as in the table; "
-            "dashed: the candidate mechanisms' wavelengths V / f",
+            "dashed: the candidate mechanisms' wavelengths V / f (shaded: a bending mode "
+            "between its backward and forward whirl at V)",
         ),
         fontsize=9,
     )

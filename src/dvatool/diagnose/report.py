@@ -21,6 +21,7 @@ CANDIDATE_COLUMNS = [
     Column("growth_band_max", "band max [1/passage]", ".3e"),
     Column("growth_peak_with", "band max with [1/passage]", ".3e"),
     Column("receptance_change_db", "R_xx peak change [dB]", ".1f"),
+    Column("whirl_text", "whirl at V, backward / forward [Hz]", "s"),
 ]
 
 
@@ -58,6 +59,10 @@ def candidate_record(rank: int, c: Candidate) -> dict[str, Any]:
         "absorber_growth_ratio": _finite(c.absorber_growth_ratio),
         "receptance_change_db": _finite(c.receptance_change_db),
         "description": c.description,
+        "whirl": c.whirl,
+        "whirl_backward_hz": c.whirl_backward_hz,
+        "whirl_forward_hz": c.whirl_forward_hz,
+        "whirl_frequency_hz": c.whirl_frequency_hz,
     }
 
 
@@ -195,6 +200,11 @@ class DiagnoseReport:
             for i, c in enumerate(d.candidates):
                 rec = candidate_record(i + 1, c)
                 rec["mode"] = "-" if c.mode is None else str(c.mode)
+                rec["whirl_text"] = (
+                    "-"
+                    if c.whirl is None
+                    else f"{c.whirl_backward_hz:.5g} / {c.whirl_forward_hz:.5g}"
+                )
                 rows.append(rec)
             notes = ([f"{d.remark}."] if d.remark else []) + [f"→ {d.verdict}"]
             if d.growth is not None:
@@ -204,8 +214,8 @@ class DiagnoseReport:
                 )
             notes.append(
                 f"band ±{100 * (BAND - 1):.0f} % around each mechanism; offset = f / growth "
-                "peak - 1 (natural frequency where not in the growth model); '-': not in the "
-                "growth model."
+                "peak - 1 (natural frequency where not in the growth model; a bending mode's "
+                "whirl nearer f, the wheelset spinning at V / r); '-': not in the growth model."
             )
             out.append(
                 Table(

@@ -54,6 +54,18 @@ class Candidate:
     growth_peak_with: float | None = None  # Re G max over the band with the absorbers [-]
     receptance_change_db: float | None = None  # torsion: peak |R_xx| change by the absorbers
     description: str = ""
+    # a bending mode of the spinning wheelset at the speed (docs/bending.md "At speed"): its
+    # backward and forward whirl, and which of them is nearer the measured frequency [Hz]
+    whirl_backward_hz: float | None = None
+    whirl_forward_hz: float | None = None
+    whirl: str | None = None  # "backward" / "forward": the one nearer, None: not a bending mode
+
+    @property
+    def whirl_frequency_hz(self) -> float | None:
+        """The nearer whirl's frequency at the speed (None: no whirl). [Hz]"""
+        if self.whirl is None:
+            return None
+        return self.whirl_backward_hz if self.whirl == "backward" else self.whirl_forward_hz
 
     @property
     def grows(self) -> bool | None:
@@ -249,10 +261,24 @@ def diagnose_one(
     wavelength: float,
     speed: float,
     file: str,
+    whirl: dict[int, tuple[float, float]] | None = None,
 ) -> Diagnosis:
-    """Candidates for one (wavelength [m], speed [m/s]), best first, and the verdict."""
+    """Candidates for one (wavelength [m], speed [m/s]), best first, and the verdict.
+
+    ``whirl``: {bending mode number: (backward, forward) whirl at this speed [Hz]} (None: the
+    modes at rest). A bending mode outside the growth model is then judged at the whirl
+    nearer the measured frequency: the frequency a contact fixed in space sees."""
     f = speed / wavelength
-    near = [c for c in found if f / LISTED <= c["frequency_hz"] <= f * LISTED]
+    whirl = whirl or {}
+
+    def at_speed(c: dict[str, Any]) -> tuple[float, str | None]:
+        pair = whirl.get(c["mode"]) if c["kind"].startswith("bending") else None
+        if pair is None or not all(np.isfinite(pair)):
+            return c["frequency_hz"], None
+        b, fw = pair
+        return (b, "backward") if abs(np.log(f / b)) <= abs(np.log(f / fw)) else (fw, "forward")
+
+    near = [c for c in found if any(f / LISTED <= x <= f * LISTED for x in _frequencies(c, whirl))]
     grid = None
     if corrugation is not None:
         lo = min([f] + [c["frequency_hz"] for c in near]) / (BAND * 1.05)
@@ -261,8 +287,13 @@ def diagnose_one(
     candidates = []
     for c in near:
         peak = peak_with = band_max = None
-        ref = c["frequency_hz"]
-        if grid is not None and c["in_growth_model"]:
+        ref, which = at_speed(c)
+        pair = whirl.get(c["mode"]) if which is not None else None
+        modelled = grid is not None and c["in_growth_model"]
+        if modelled:  # the growth model's wheelset does not spin: its band is the one at rest
+            ref = c["frequency_hz"]
+        centre = ref
+        if modelled:
             fg, g0, g1 = grid
             peak, ref = _band_peak(fg, g0, c["frequency_hz"])
             band_max = _band_max(fg, g0, c["frequency_hz"])
@@ -274,7 +305,7 @@ def diagnose_one(
                 frequency_hz=c["frequency_hz"],
                 reference_frequency_hz=ref,
                 offset=f / ref - 1.0,
-                in_band=c["frequency_hz"] / BAND <= f <= c["frequency_hz"] * BAND,
+                in_band=centre / BAND <= f <= centre * BAND,
                 in_growth_model=bool(c["in_growth_model"] and grid is not None),
                 growth_peak=peak,
                 growth_band_max=band_max,
@@ -283,6 +314,9 @@ def diagnose_one(
                 if c["kind"] == "torsion"
                 else None,
                 description=c["description"],
+                whirl_backward_hz=None if pair is None else float(pair[0]),
+                whirl_forward_hz=None if pair is None else float(pair[1]),
+                whirl=which,
             )
         )
     candidates.sort(key=lambda c: (not c.in_band, c.grows is False, abs(np.log(1.0 + c.offset))))
@@ -300,6 +334,20 @@ def diagnose_one(
         growth_with=g_at_with,
         verdict=verdict(candidates, design, f),
     )
+
+
+def within_resolution(candidates: list[Candidate], resolution: float) -> list[Candidate]:
+    """The candidates in their band whose frequency the measured one matches within the
+    measurement's relative ``resolution`` [-] (a roughness peak's wavelength half width): more
+    than one, and the attribution is uncertain."""
+    return [c for c in candidates if c.in_band and abs(np.log1p(c.offset)) <= np.log1p(resolution)]
+
+
+def _frequencies(c: dict[str, Any], whirl: dict[int, tuple[float, float]]) -> list[float]:
+    """A mechanism's frequencies: its natural one and, for a bending mode at speed, both
+    whirls. [Hz]"""
+    pair = whirl.get(c["mode"]) if c["kind"].startswith("bending") else None
+    return [c["frequency_hz"], *(x for x in (pair or ()) if np.isfinite(x))]
 
 
 def _name(c: Candidate) -> str:
@@ -324,6 +372,11 @@ def verdict(candidates: list[Candidate], design: Any, frequency_hz: float) -> st
     where = f"{_name(top)} ({top.frequency_hz:.4g} Hz, {round(100 * top.offset):+d} % from its " + (
         "growth peak)" if top.in_growth_model else "natural frequency)"
     )
+    if top.whirl is not None and not top.in_growth_model:
+        where = (
+            f"{_name(top)} ({top.frequency_hz:.4g} Hz at rest; its {top.whirl} whirl at this "
+            f"speed, {top.whirl_frequency_hz:.4g} Hz, {round(100 * top.offset):+d} % from it)"
+        )
     if not top.in_band:
         return (
             f"Nearest mechanism {where}, outside its ±{100 * (BAND - 1):.0f} % band: "
@@ -368,6 +421,34 @@ def verdict(candidates: list[Candidate], design: Any, frequency_hz: float) -> st
     )
 
 
+def whirl_by_speed(
+    config: Config, found: list[dict[str, Any]], speeds: list[float]
+) -> dict[float, dict[int, tuple[float, float]]]:
+    """{speed [m/s]: {bending mode number: (backward, forward) whirl [Hz]}} of the listed
+    bending modes, the wheelset spinning at V / r (:func:`dvatool.model.gyroscopic.whirl_modes`:
+    Nelson 1980, Genta 2005); empty without bending candidates or at no speed > 0."""
+    numbers = sorted({c["mode"] for c in found if c["kind"].startswith("bending")})
+    moving = sorted({float(v) for v in speeds if v > 0.0})
+    if not numbers or not moving:
+        return {}
+    from dvatool.model.bending import shaft_line_of
+    from dvatool.model.gyroscopic import polar_inertias, whirl_modes
+
+    stations, shafts = shaft_line_of(config.wheelset)
+    wm = whirl_modes(
+        stations,
+        shafts,
+        polar=polar_inertias(config.wheelset),
+        speeds=moving,
+        rolling_radius=config.wheelset.rolling_radius,
+        count=max(numbers),
+    )
+    return {
+        v: {n: (float(wm.backward_hz[i, n - 1]), float(wm.forward_hz[i, n - 1])) for n in numbers}
+        for i, v in enumerate(moving)
+    }
+
+
 def run_diagnose(
     config: Config,
     file: str,
@@ -402,8 +483,15 @@ def run_diagnose(
             "bending modes are not candidates (docs/bending.md)"
         )
     found = mechanisms(config, design, corrugation, file)
+    all_speeds = [*speeds, *([roughness_speed] if roughness is not None else [])]
+    whirls = whirl_by_speed(config, found, all_speeds)
+    if whirls and corrugation is not None and corrugation.flexible is not None:
+        warnings.append(
+            "the growth model's flexible wheelset does not spin: its bending peaks are those at "
+            "rest; the candidates' whirl columns give the modes at speed (docs/bending.md)"
+        )
     diagnoses = [
-        diagnose_one(config, design, corrugation, found, wl, v, file)
+        diagnose_one(config, design, corrugation, found, wl, v, file, whirls.get(v))
         for wl, v in zip(wavelengths, speeds, strict=True)
     ]
     if roughness is not None:
@@ -412,7 +500,14 @@ def run_diagnose(
         assert roughness_speed is not None
         for peak in roughness.peaks:
             d = diagnose_one(
-                config, design, corrugation, found, peak.wavelength_m, roughness_speed, file
+                config,
+                design,
+                corrugation,
+                found,
+                peak.wavelength_m,
+                roughness_speed,
+                file,
+                whirls.get(roughness_speed),
             )
             remark, said = "", d.verdict
             if peak.harmonic and roughness.form == "spectrum":
@@ -431,6 +526,13 @@ def run_diagnose(
                     "goes with that one's mechanism; on its own: "
                     + d.verdict[0].lower()
                     + d.verdict[1:]
+                )
+            tied = within_resolution(d.candidates, peak.resolution)
+            if len(tied) > 1:
+                names = " or ".join(f"{_name(c)} ({100 * c.offset:+.1f} %)" for c in tied)
+                said = (
+                    f"Attribution uncertain: within this peak's ±{100 * peak.resolution:.1f} % "
+                    f"resolution it may be {names}. Nearest: " + said[0].lower() + said[1:]
                 )
             diagnoses.append(replace(d, source="roughness", remark=remark, verdict=said))
         warnings += list(roughness.warnings)
