@@ -33,6 +33,10 @@ from dvatool.model.wheelset import TWO_PI
 
 MAX_MODES = 8  # at most this many stable poles are tried by the automatic mode count
 MAX_ORDER = 30  # the stabilisation diagram's largest denominator order
+# a mode is significant when its modal compliance 1/m stands this many standard uncertainties
+# from zero: sd(ln m) < 1 / SIGNIFICANT (a noise bump fitted as a "mode" has a compliance
+# within its own uncertainty of zero)
+SIGNIFICANT = 2.0
 TOL = 1e-12  # least_squares ftol, xtol, gtol: noise-free data come back to round-off
 
 
@@ -520,7 +524,15 @@ def fit_host(
     best: tuple[float, int, tuple] | None = None
     criterion: dict[int, float] = {}
     failures: list[str] = []
-    for _, n, poles in chosen:
+    band = (f_hz[0], f_hz[-1])
+    # with the count chosen automatically, a model with an insignificant in-band mode is
+    # rejected and the next one by the LSFD criterion polished instead (at most 3 x POLISHED)
+    queue = chosen if modes is not None else ranked[: 3 * POLISHED]
+    accepted = 0
+    fallback: tuple[float, int, tuple] | None = None
+    for _, n, poles in queue:
+        if accepted >= POLISHED:
+            break
         starts = [(c.frequency_hz, c.damping_ratio) for c in poles]
         try:
             p, scales, rss, jac = _fit_host_once(omega, measured, starts, extra)
@@ -528,12 +540,20 @@ def fit_host(
             failures.append(f"{n} mode(s): {exc}")
             continue
         bic = rows * np.log(max(rss, 1e-300) / rows) + p.size * np.log(rows)
+        weak = [] if modes is not None else insignificant_modes(p, _covariance(jac, rss), band)
+        if weak:  # kept aside: used only if every model polished has such a mode
+            if fallback is None or bic < fallback[0]:
+                fallback = (bic, n, (p, scales, rss, jac))
+            continue
+        accepted += 1
         criterion[n] = min(float(bic), criterion.get(n, np.inf))
         if best is None or bic < best[0]:
             best = (bic, n, (p, scales, rss, jac))
     if best is None:
+        best = fallback
+    if best is None:
         raise IdentificationError("; ".join(failures))
-    best = _with_residual_mode(omega, measured, extra, best, rows)
+    best = _with_residual_mode(omega, measured, extra, best, rows, check=modes is None)
     p, scales, rss, jac = best[2]
     n_band = best[1]
     n = (p.size - 3) // 3
@@ -565,15 +585,46 @@ def fit_host(
         diagram=diagram,
         poles=tuple(cands),
         unused=tuple(cands[n_band:]),
-        in_band=(modal[:, 0] >= f_hz[0]) & (modal[:, 0] <= f_hz[-1]),
+        in_band=resolved_in_band(modal[:, 0], modal[:, 1], band),
     )
+
+
+def resolved_in_band(
+    frequency_hz: np.ndarray, damping_ratio: np.ndarray, band: tuple[float, float]
+) -> np.ndarray:
+    """Whether each mode's resonance is measured: its half-power band f (1 -+ zeta) inside the
+    measured band [Hz]. A mode outside it is a mode of the model (it describes what lies beyond
+    the band), not an identified one: a heavily damped "mode" at the edge (588 Hz, zeta 0.16,
+    over 100-600 Hz: a 900 Hz mode's tail) is not numbered with the band's modes."""
+    f = np.asarray(frequency_hz, dtype=float)
+    z = np.asarray(damping_ratio, dtype=float)
+    return (f * (1.0 - z) >= band[0]) & (f * (1.0 + z) <= band[1])
+
+
+def insignificant_modes(p: np.ndarray, cov_p: np.ndarray, band: tuple[float, float]) -> list[float]:
+    """The frequencies [Hz] of the in-band modes (:func:`resolved_in_band`) of a polished
+    parameter vector ``p`` (ln omega, ln zeta, ln m per mode, then the residual terms) whose
+    modal compliance 1/m is within :data:`SIGNIFICANT` standard uncertainties of zero,
+    ``sd(ln m) >= 1 / SIGNIFICANT`` (``cov_p``: the parameters' covariance)."""
+    n = (p.size - 3) // 3
+    x = p[: 3 * n].reshape(n, 3)
+    f, z = np.exp(x[:, 0]) / TWO_PI, np.exp(x[:, 1])
+    sd = np.sqrt(np.clip(np.diag(cov_p)[: 3 * n].reshape(n, 3)[:, 2], 0.0, None))
+    weak = resolved_in_band(f, z, band) & (sd >= 1.0 / SIGNIFICANT)
+    return sorted(float(v) for v in f[weak])
 
 
 MAX_OUTSIDE = 2  # stable poles outside the band tried as modes of the model (not identified)
 
 
 def _with_residual_mode(
-    omega: np.ndarray, measured: np.ndarray, extra: np.ndarray, best: tuple, rows: int
+    omega: np.ndarray,
+    measured: np.ndarray,
+    extra: np.ndarray,
+    best: tuple,
+    rows: int,
+    *,
+    check: bool = True,
 ) -> tuple:
     """The chosen model, or the same with its undamped residual mode (U, omega_u above the
     band) made a damped mode of the model (zeta 0.02 to start) when that lowers the BIC: a damped
@@ -593,6 +644,9 @@ def _with_residual_mode(
     try:
         q, sc, rss, jac = _fit_host_once(omega, measured, starts, extra)
     except IdentificationError:
+        return best
+    band = (omega[0] / TWO_PI, omega[-1] / TWO_PI)
+    if check and insignificant_modes(q, _covariance(jac, rss), band):
         return best
     bic_q = rows * np.log(max(rss, 1e-300) / rows) + q.size * np.log(rows)
     return (bic_q, n_band, (q, sc, rss, jac)) if bic_q < bic else best

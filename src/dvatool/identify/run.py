@@ -267,6 +267,18 @@ def run_identify(
         raise ConfigError(
             file, [_numerical(f"measurements[{i0}]", without, "host fit", exc)]
         ) from None
+    lo, hi = without.frequency_hz[0], without.frequency_hz[-1]
+    for k in range(host.n_modes):
+        f_k, z_k = float(host.frequency_hz[k]), float(host.damping_ratio[k])
+        if lo <= f_k <= hi and k not in host.band_index:
+            warnings.append(
+                f'measurements[{i0}] "{without.name}": the model\'s mode at {f_k:.4g} Hz '
+                f"(zeta {z_k:.3g}) has its half-power band {f_k * (1 - z_k):.4g}-"
+                f"{f_k * (1 + z_k):.4g} Hz beyond the measured {lo:.4g}-{hi:.4g} Hz: its "
+                "resonance is not measured, so it describes what lies beyond the band and is "
+                "not identified or numbered with the band's modes (measure past "
+                f"{f_k * (1 + z_k):.4g} Hz to identify it)"
+            )
     names = absorber_names(config)
     used = sorted({names.index(n) for i in withs for n in measured[i].absorbers})
     problems: list[Problem] = []
