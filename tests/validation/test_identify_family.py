@@ -1,5 +1,5 @@
-"""identify's validation family (identify_family.py: 8 synthetic cases, 20 noise draws each;
-issue 25): per case, the truth within 3 reported standard uncertainties (every checked value of
+"""identify's validation family (identify_family.py: 8 synthetic cases, 20 noise draws each,
+one of them 200: LONG below; issue 25): per case, the truth within 3 reported standard uncertainties (every checked value of
 the draw: each in-band mode's f, zeta, m and the absorber's k_a, c_a, J_a when free) in at least
 95 % of the draws, and each draw that misses warned by the fit-quality gate or a statistical
 miss: within 4 sigma (a draw of ~6-11 values misses 3 sigma by chance in ~2-3 % of draws, 4
@@ -29,23 +29,26 @@ def _worst(draw) -> float:
     return max(abs(v - t) / s if s > 0 else float("inf") for _, v, s, t in draw["values"])
 
 
-# the one case short of 95 % in this run: 18/20, its two misses at 3.4 and 3.6 sigma (k_a, f_2),
-# unwarned; the mode above the band (900 Hz, identified anywhere from 640 to 1000 Hz) is poorly
-# determined and its uncertainty leaks into the others' (docs/measurements.md, the table)
-SHORT = {"no rigid body, linear spacing"}
+# the one case short of 95 % over the first 20 draws: 18/20, its two misses at 3.4 and 3.6 sigma
+# (k_a, f_2), unwarned. Over 200 draws it covers 95.5 % (191/200; f_1's z-scores have a
+# standard deviation of 1.13, its uncertainty ~13 % low; the other values 0.93-1.09): the 18/20
+# was the luck of 20 draws (a 95 %-covering case gives 18 or fewer in 26 % of runs of 20), so it
+# is judged on 200
+LONG = {"no rigid body, linear spacing": 200}
 
 
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param(c.name, marks=pytest.mark.xfail(strict=True, reason="18/20 within 3 sigma"))
-        if c.name in SHORT
-        else c.name
-        for c in CASES
-    ],
-)
-def test_truth_within_3_sigma_in_95_percent_of_draws(family, name):
-    draws = family[name]
+@pytest.fixture(scope="module")
+def long_family(family):
+    return {
+        name: family[name] + [identify_case(next(c for c in CASES if c.name == name), seed)
+                              for seed in range(DRAWS, n)]
+        for name, n in LONG.items()
+    }  # fmt: skip
+
+
+@pytest.mark.parametrize("name", [c.name for c in CASES])
+def test_truth_within_3_sigma_in_95_percent_of_draws(family, long_family, name):
+    draws = long_family.get(name, family[name])
     covered = sum(_worst(d) <= 3.0 for d in draws)
     assert covered >= 0.95 * len(draws), (covered, len(draws))
 
