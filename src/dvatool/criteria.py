@@ -207,19 +207,31 @@ def figure_unit(name: str) -> str:
     return next((c.unit for c in CRITERIA.values() if c.figure == base), "")
 
 
-def merge_figures(into: dict[str, float], new: Mapping[str, float]) -> None:
+def merge_figures(into: dict[str, float | str], new: Mapping[str, float | str]) -> None:
     """Add ``new`` figures; a figure two analyses compute keeps the value on the safe side of
     its criterion (the lower of two worst cases, the larger of two radii). A figure may be a
     string: the reason why the analysis that computes it could not give a value."""
     senses = {c.figure: c.sense for c in CRITERIA.values()}
     for name, value in new.items():
         old = into.get(name)
+        if isinstance(value, str) and isinstance(old, str):
+            if value not in old.split("; "):  # two analyses' reasons: both
+                into[name] = f"{old}; {value}"
+            continue
         if isinstance(value, str) and old is not None:
             continue  # a reason why it was not evaluated never replaces a value
         if old is not None and not isinstance(old, str):
             sense = senses.get(name.split("[")[0], "min")
             value = min(old, value) if sense == "min" else max(old, value)
         into[name] = value
+
+
+def merged_figures(*parts: Mapping[str, float | str]) -> dict[str, float | str]:
+    """The figures of several analyses in one mapping, by :func:`merge_figures`."""
+    out: dict[str, float | str] = {}
+    for part in parts:
+        merge_figures(out, part)
+    return out
 
 
 def figure_name(base: str, key: object | None = None) -> str:

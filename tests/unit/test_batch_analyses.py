@@ -48,6 +48,10 @@ def test_batch_evaluates_yield_and_ring_figures(tmp_path):
     by_name = {c["figure"]: c["status"] for c in ring_rec["criteria"]}
     assert by_name["ring_outer_radius[A1]"] == "fail"  # R = 45.7 mm > 40 mm
     assert by_name["worst_case_attenuation_db[1]"] == "pass"  # 2.19 dB at -20 degC >= 2 dB
+    # A2 (mode 2) has no ring: its worst case is reported as not evaluated, with why
+    worst2 = next(c for c in ring_rec["criteria"] if c["figure"] == "worst_case_attenuation_db[2]")
+    assert worst2["status"] == "not_evaluated"
+    assert "no absorber on mode 2 has an [absorbers.ring]" in worst2["reason"]
     assert (out / "ring" / "ring.json").exists() and (out / "good" / "sensitivity.json").exists()
 
 

@@ -100,6 +100,34 @@ def test_scalar_limit_covers_every_figure_of_its_kind_and_max_sense():
     assert evaluate_criteria(None, figures) == []
 
 
+def test_a_targeted_mode_whose_figure_is_a_reason_is_not_evaluated_with_that_reason():
+    # a scalar limit on every targeted mode: mode 2's figure is the reason why it has no value
+    spec = CriteriaSpec(min_worst_case_attenuation_db=10.0)
+    why = "the Monte Carlo studies mode 1 only"
+    verdicts = evaluate_criteria(
+        spec, {"worst_case_attenuation_db[1]": 9.9, "worst_case_attenuation_db[2]": why}
+    )
+    assert [(v.name, v.status) for v in verdicts] == [
+        ("min_worst_case_attenuation_db[mode 1]", "fail"),
+        ("min_worst_case_attenuation_db[mode 2]", "not_evaluated"),
+    ]
+    assert verdicts[1].message() == f"min_worst_case_attenuation_db[mode 2]: not evaluated: {why}"
+    assert verdicts[1].record()["reason"] == why
+
+
+def test_merged_figures_value_beats_reason_and_two_reasons_are_both_kept():
+    from dvatool.criteria import merged_figures
+
+    name = "worst_case_attenuation_db[2]"
+    ring, mc = {name: "no ring on mode 2"}, {name: "Monte Carlo of mode 1 only"}
+    assert merged_figures(ring, {name: 3.0}) == {name: 3.0}
+    assert merged_figures({name: 3.0}, mc) == {name: 3.0}
+    assert merged_figures(ring, mc) == {name: "no ring on mode 2; Monte Carlo of mode 1 only"}
+    assert merged_figures(ring, ring) == ring
+    # a worst case two analyses give: the lower (the safe side of a min limit)
+    assert merged_figures({name: 3.0}, {name: 2.5}) == {name: 2.5}
+
+
 def test_design_figures_from_the_bench():
     from dvatool.evaluation import Evaluation
 

@@ -191,10 +191,11 @@ def sensitivity(
     output(report, format, config=config)
     if monte_carlo is not None:
         from dvatool.cli.verdicts import check_criteria
+        from dvatool.criteria import merged_figures
         from dvatool.sensitivity.analysis import monte_carlo_figures
 
         # the design's (or the ring's) figures too: both ran here, as in dvatool batch
-        check_criteria(config, {**upstream, **monte_carlo_figures(result)}, name)
+        check_criteria(config, merged_figures(upstream, monte_carlo_figures(result)), name)
 
 
 def _parameters(

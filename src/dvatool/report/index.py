@@ -25,11 +25,11 @@ ORDER = {"error": 0, "fail": 1, "not_run": 2, "pass": 3}
 VERDICTS = {"error": "error", "fail": "fail", "not_run": "not run", "pass": "pass"}
 
 
-def figure_text(name: str, value: float | None) -> str:
+def figure_text(name: str, value: float | str | None) -> str:
     """A figure as printed in a report: dB to 0.01 dB, a yield to 4 decimals, else 4 digits."""
     from dvatool.criteria import figure_unit
 
-    if value is None:
+    if value is None or isinstance(value, str):  # a str: why the figure has no value
         return "-"
     unit = figure_unit(name)
     if unit == "dB":

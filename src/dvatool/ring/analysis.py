@@ -32,7 +32,7 @@ def _outputs(result: RingResult, options: OutputOptions, ev: Evaluation) -> dict
     return outputs(result, options)
 
 
-def _figures(result: RingResult) -> dict[str, float]:
+def _figures(result: RingResult) -> dict[str, float | str]:
     from dvatool.ring.outputs import ring_figures
 
     return ring_figures(result)

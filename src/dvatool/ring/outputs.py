@@ -55,17 +55,29 @@ def outputs(result: RingResult, options: OutputOptions) -> dict[str, bytes]:
     return files
 
 
-def ring_figures(result: RingResult) -> dict[str, float]:
+def ring_figures(result: RingResult) -> dict[str, float | str]:
     """Figures of ``dvatool ring`` (a ``RingResult``): ``worst_case_attenuation_db[mode]`` over
     each ring's temperature range (the continuous worst case of the robust ring, the sweep and
     the design temperature included) [dB], ``realised_attenuation_db[mode]`` (with every ring at
     its design temperature) [dB], and ``ring_outer_radius[absorber]`` (the largest of its
-    rings) [m]."""
-    out: dict[str, float] = {}
+    rings) [m].
+
+    A targeted mode none of whose absorbers has an ``[absorbers.ring]`` has no realised or
+    worst-case figure here: both are then a string saying why (a limit on them is "not
+    evaluated", never dropped; a Monte Carlo's worst case of that mode replaces it)."""
+    out: dict[str, float | str] = {}
     ringed = {d.absorber.mode for d in result.designs}
     for m in result.modes:
         if m.mode in ringed:
             out[figure_name("realised_attenuation_db", m.mode)] = float(m.attenuation_db)
+    for mode in sorted({a.mode for a in result.whole} - ringed):
+        names = ", ".join(a.name for a in result.whole if a.mode == mode)
+        why = (
+            f"no absorber on mode {mode} has an [absorbers.ring] ({names}: a designed ideal "
+            f"absorber, its attenuation is the design's attenuation_db[{mode}])"
+        )
+        out[figure_name("realised_attenuation_db", mode)] = why
+        out[figure_name("worst_case_attenuation_db", mode)] = why
     for d in result.designs:
         mode = d.absorber.mode
         worst = min(

@@ -113,18 +113,27 @@ def _monte_carlo(ev: Evaluation) -> MonteCarlo:
     )
 
 
-def monte_carlo_figures(result: MonteCarlo) -> dict[str, float]:
+def monte_carlo_figures(result: MonteCarlo) -> dict[str, float | str]:
     """Figures of a Monte Carlo run: ``yield`` = P(band-peak attenuation >= threshold) [-] and
-    ``worst_case_attenuation_db[mode]``, its 1st percentile over the scattered designs [dB]."""
+    ``worst_case_attenuation_db[mode]``, its 1st percentile over the scattered designs [dB], of
+    the studied mode. Every other targeted mode's ``worst_case_attenuation_db[mode]`` is a
+    string saying why it has no value (the run studies one mode): a limit on it is "not
+    evaluated", never dropped (a ring's worst case of that mode, if any, replaces it)."""
     from dvatool.criteria import figure_name
 
     mode = result.study.mode
-    return {
+    out: dict[str, float | str] = {
         "yield": float(result.yield_("peak_attenuation_db")),
         figure_name("worst_case_attenuation_db", mode): float(
             result.percentiles("peak_attenuation_db", (1,))["1"]
         ),
     }
+    for other in sorted({a.mode for a in result.study.absorbers} - {mode}):
+        out[figure_name("worst_case_attenuation_db", other)] = (
+            f"the Monte Carlo studies mode {mode} only (dvatool sensitivity FILE "
+            f"--monte-carlo N --mode {other} studies mode {other})"
+        )
+    return out
 
 
 def _sweep_report(result: Sweep, ev: Evaluation) -> Any:
