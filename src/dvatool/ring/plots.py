@@ -191,15 +191,17 @@ def plot_attenuation_vs_temperature(result: RingResult) -> Figure:
         )
         dt = d.design_temperature_tuning
         if dt is not None and dt.sweep:
+            # an infeasible one (no option: it does not realise the designed absorber) in grey
+            why = f"\nno option, {dt.short_why_not_eligible}" if not dt.eligible else ""
             top.plot(
                 [x[0] for x in dt.sweep],
                 [x[1] for x in dt.sweep],
                 "^:",
                 ms=3,
-                color=color,
+                color=color if dt.eligible else "0.55",
                 alpha=0.75,
                 label=f"design-temperature ring ({dt.material}, material-optimum at "
-                f"{d.spec.temperature:g} °C)",
+                f"{d.spec.temperature:g} °C){why}",
             )
         w = d.worst_case
         top.axhline(w.attenuation_db, color=color, lw=0.6, ls="-.", alpha=0.6)

@@ -101,6 +101,25 @@ class TuningSummary:
         """Fits and is used inside its data: may head a ranking."""
         return self.feasible and not self.outside_data
 
+    @property
+    def why_not_eligible(self) -> str:
+        """Why the design is no option ("" when :attr:`eligible`): the sizing's message (the
+        ring does not realise its designed absorber), or the material's data not covering it."""
+        if not self.feasible:
+            return self.message or f"the ring does not fit ({', '.join(self.limits)} bind)"
+        if self.outside_data:
+            return f"the material is used outside its data ({self.outside_data})"
+        return ""
+
+    @property
+    def short_why_not_eligible(self) -> str:
+        """:attr:`why_not_eligible` in a few words, for a plot legend ("" when eligible)."""
+        if not self.feasible:
+            what = (self.message.split(":")[0] if self.message else "") or "it does not fit"
+            binds = f" ({', '.join(self.limits)} bind)" if self.limits else ""
+            return f"infeasible: {what}{binds}"
+        return "outside its material data" if self.outside_data else ""
+
 
 @dataclass(frozen=True)
 class RingDesign:

@@ -165,6 +165,7 @@ TUNING_COLUMNS = [
     Column("attenuation_db", "dB at design T", ".2f"),
     Column("worst_case_attenuation_db", "worst dB", ".2f"),
     Column("worst_case_temperature", "worst at [°C]", ".2f"),
+    Column("feasible", "fits", "s"),
 ]
 
 CANDIDATE_COLUMNS = [
@@ -347,11 +348,18 @@ class RingReport:
                     f"(continuous): {w.attenuation_db:.2f} dB at {w.temperature:.2f} °C"
                 )
             dt = d.design_temperature_tuning
-            if dt is not None:
+            if dt is not None and dt.eligible:
                 out.append(
                     f"{d.absorber.name}: against the design-temperature ring (material-optimum): "
                     f"worst case {w.attenuation_db - dt.worst.attenuation_db:+.2f} dB, "
                     f"at {d.spec.temperature:g} °C {d.attenuation_db - dt.attenuation_db:+.2f} dB"
+                )
+            elif dt is not None:  # no option: its figures are not of the designed absorber
+                out.append(
+                    f"{d.absorber.name}: the design-temperature ring (material-optimum) is not "
+                    f"an option, it is infeasible: {dt.why_not_eligible}; for reference only, "
+                    f"that ring gives {dt.attenuation_db:.2f} dB at {d.spec.temperature:g} °C, "
+                    f"worst case {dt.worst.attenuation_db:.2f} dB"
                 )
             if d.single_ring_worst_db is not None:
                 gain = w.attenuation_db - d.single_ring_worst_db
@@ -397,12 +405,15 @@ class RingReport:
                     "attenuation_db": d.attenuation_db,
                     "worst_case_attenuation_db": w.attenuation_db,
                     "worst_case_temperature": w.temperature,
+                    "feasible": "yes" if d.sizing.feasible else "no",
                 }
             )
             rows.append(
                 {
                     "name": d.absorber.name,
-                    "tuning": "material-optimum (design T)",
+                    "tuning": "material-optimum (design T)"
+                    + ("" if dt.eligible else ", no option"),
+                    "feasible": "yes" if dt.feasible else "no",
                     "material": dt.material,
                     "h_mm": f"{1e3 * dt.layer_thickness[0]:.3f}",
                     "R_mm": f"{1e3 * dt.outer_radius[0]:.2f}",
@@ -413,6 +424,16 @@ class RingReport:
                 }
             )
         return rows
+
+    def tuning_notes(self) -> list[str]:
+        """Why a design-temperature ring of :meth:`tuning_rows` is no option (its figures are
+        those of a ring that does not realise the designed absorber)."""
+        return [
+            f"{d.absorber.name}: the design-temperature ring is no option: "
+            f"{d.design_temperature_tuning.why_not_eligible}"
+            for d in self.result.designs
+            if d.design_temperature_tuning is not None and not d.design_temperature_tuning.eligible
+        ]
 
     def candidate_rows(self) -> list[dict[str, Any]]:
         rows = []
@@ -468,7 +489,8 @@ class RingReport:
                     notes=[
                         "worst case: the smallest attenuation of the ring's mode over the "
                         "continuous temperature range (and the host scatter, when given); "
-                        "h / R / L of each ring in mm"
+                        "h / R / L of each ring in mm",
+                        *self.tuning_notes(),
                     ],
                 )
             )
