@@ -107,6 +107,53 @@ class AbsorberSpec(DesignAbsorberSpec):
     ring: RingSpec | None = None  # viscoelastic ring realising the absorber (dvatool ring)
 
 
+def _unit_slip(ring: RingSpec, key: str) -> str:
+    """``got [2, 20] m; a layer thickness is 0.0001–0.05 m: is this in mm ([0.002, 0.02] m)?``
+    when the value(s) of ``key`` lie outside the field's plausible range (its
+    :class:`~dvatool.units.Quantity`, as :mod:`dvatool.plausibility` warns), else ""."""
+    from dvatool.plausibility import Plausible, range_text
+
+    meta = RingSpec.model_fields[key].metadata
+    p = Plausible.of(key, next(m for m in meta if isinstance(m, Quantity)))
+    value = getattr(ring, key)
+    values = [float(v) for v in value] if isinstance(value, tuple) else [float(value)]
+
+    def shown(numbers: list[float]) -> str:
+        text = ", ".join(f"{v:.4g}" for v in numbers)
+        return f"[{text}] m" if isinstance(value, tuple) else f"{text} m"
+
+    if all(p.low <= v <= p.high for v in values):
+        return ""
+    text = f"got {shown(values)}; {p.what} is {range_text(p)}"
+    for slip in p.slips:
+        si = [slip.to_si(v) for v in values]
+        if all(p.low <= v <= p.high for v in si):
+            return f"{text}: is this in {slip.unit} ({shown(si)})?"
+    return f"{text}: check the unit"
+
+
+def _radius_problems(where: str, ring: RingSpec) -> list[Problem]:
+    """No room for the thinnest layer inside ``max_outer_radius``: blamed on ``axle_radius``
+    or ``layer_thickness`` when its value is implausible (a unit slip, the likely cause; the
+    plausibility warning would not be seen, as the file is rejected), else on
+    ``max_outer_radius``, naming the layer."""
+    reach = ring.axle_radius + ring.layer_thickness[0]
+    consequence = (
+        f"(axle_radius + the thinnest layer is then {reach:g} m, not inside "
+        f"max_outer_radius = {show_value(ring.max_outer_radius)} m)"
+    )
+    slips = [(key, _unit_slip(ring, key)) for key in ("axle_radius", "layer_thickness")]
+    out = [Problem(f"{where}.{key}", f"{text} {consequence}") for key, text in slips if text]
+    return out or [
+        Problem(
+            f"{where}.max_outer_radius",
+            "must exceed axle_radius + the thinnest layer, layer_thickness[0] "
+            f"({ring.axle_radius:g} + {ring.layer_thickness[0]:g} = {reach:g} m; got "
+            f"{show_value(ring.max_outer_radius)})",
+        )
+    ]
+
+
 def ring_problems(config: Config) -> list[Problem]:
     """Rules of every absorber's ring: a designed absorber, a layer that fits, real temperatures."""
     out: list[Problem] = []
@@ -133,13 +180,7 @@ def ring_problems(config: Config) -> list[Problem]:
                 )
             )
         if ring.axle_radius + h_lo >= ring.max_outer_radius:
-            out.append(
-                Problem(
-                    f"{where}.max_outer_radius",
-                    "must exceed axle_radius + the thinnest layer "
-                    f"({ring.axle_radius + h_lo:g} m; got {show_value(ring.max_outer_radius)})",
-                )
-            )
+            out += _radius_problems(where, ring)
         out += range_problems(f"{where}.temperature_range", ring.temperature_range, "the range")
         if ring.count > MAX_RINGS:
             out.append(

@@ -161,11 +161,13 @@ def size_ring(
         return Sizing(geo, False, _active(hh, geo.outer_radius, geo.width, c), message)
 
     # even the most compliant layer tunes too high inside the clearance: R = max, the h that
-    # lowers the frequency most, L for the inertia (capped by max_width)
-    i = int(np.argmin(r_h))
+    # lowers the frequency most, L for the inertia (capped by max_width); among the layers that
+    # leave room for the rings (r_i + h < R: a thick layer may not, the schema checks the
+    # thinnest only)
+    big = c.max_outer_radius
+    i = int(np.argmin(np.where(ri + h < big, r_h, np.inf)))
     hh = float(h[i])
     ro = ri + hh
-    big = c.max_outer_radius
     length = min(c.max_width, 2.0 * inertia / (density * np.pi * (big**4 - ro**4)))
     geo = RingGeometry(ri, hh, big, float(length))
     f_got = np.sqrt(shear_modulus * geo.geometry_factor / geo.inertia(density)) / TWO_PI
