@@ -45,6 +45,12 @@ def test_the_infeasible_design_temperature_ring_is_no_option_in_the_text(tram):
     assert "against the design-temperature ring" not in text
     assert "is not an option, it is infeasible: the inertia does not fit" in text
     assert "41.5 % short of the designed" in text
+    # it holds 58.5 % of J_a and beats the chosen ring in the worst case (3.54 against 1.40 dB):
+    # the text says a lighter design may realise more (inertia_ratio 0.0175 instead of 0.03
+    # gives a feasible worst-case ring of 4.83 dB worst, 8.07 dB at 20 degC)
+    assert dt.inertia / tram.designs[0].ideal.inertia == pytest.approx(0.585, abs=1e-3)
+    assert "that lighter ring (58.5 % of the designed J_a) does better in the worst case" in text
+    assert "inertia_ratio x 0.585" in text
 
 
 def test_the_tuning_table_says_it_does_not_fit_and_why(tram):
@@ -80,6 +86,7 @@ def test_a_feasible_design_temperature_ring_keeps_the_comparison():
     assert dt is not None and dt.eligible and dt.why_not_eligible == ""
     text = "\n".join(RingReport(result).notes())
     assert "against the design-temperature ring (material-optimum)" in text
+    assert "lighter ring" not in text
     assert RingReport(result).tuning_notes() == []
     # the same ring, made infeasible: the comparison is replaced
     d = result.designs[0]

@@ -95,6 +95,7 @@ class TuningSummary:
     outside_data: str = ""  # why the material's data do not cover its use ("" when they do)
     sweep: tuple[tuple[float, float], ...] = ()  # (T [degC], attenuation [dB])
     message: str = ""
+    inertia: float = float("nan")  # J_a all its rings hold [kg m^2]
 
     @property
     def eligible(self) -> bool:

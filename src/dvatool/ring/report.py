@@ -26,6 +26,7 @@ def summary_record(s: TuningSummary, rank: int | None = None) -> dict[str, Any]:
             "outer_radius": list(s.outer_radius),
             "width": list(s.width),
             "mass": s.mass,
+            "inertia": s.inertia,
             "tuned_frequency_hz": list(s.tuned_frequency_hz),
             "attenuation_db": s.attenuation_db,
             "worst_case_attenuation_db": s.worst.attenuation_db,
@@ -361,6 +362,15 @@ class RingReport:
                     f"that ring gives {dt.attenuation_db:.2f} dB at {d.spec.temperature:g} °C, "
                     f"worst case {dt.worst.attenuation_db:.2f} dB"
                 )
+                share = dt.inertia / d.ideal.inertia
+                if share < 1.0 and dt.worst.attenuation_db > w.attenuation_db:
+                    out.append(
+                        f"{d.absorber.name}: that lighter ring ({100 * share:.1f} % of the "
+                        f"designed J_a) does better in the worst case than the ring above "
+                        f"({dt.worst.attenuation_db:.2f} against {w.attenuation_db:.2f} dB): "
+                        f"the rings cannot use the designed inertia; an absorber designed with "
+                        f"inertia_ratio x {share:.3g} may realise more (run dvatool ring with it)"
+                    )
             if d.single_ring_worst_db is not None:
                 gain = w.attenuation_db - d.single_ring_worst_db
                 verdict = "beat" if gain >= 0.05 else "do not beat"

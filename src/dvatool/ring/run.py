@@ -307,6 +307,7 @@ def _summary(
         outside_data=outside[0] if outside else "",
         sweep=curve,
         message=sizing.message,
+        inertia=float(sum(p.ring.inertia for p in parts)),
     )
 
 
