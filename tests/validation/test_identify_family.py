@@ -1,9 +1,10 @@
 """identify's validation family (identify_family.py: 8 synthetic cases, 20 noise draws each,
-one of them 200: LONG below; issue 25): per case, the truth within 3 reported standard uncertainties (every checked value of
-the draw: each in-band mode's f, zeta, m and the absorber's k_a, c_a, J_a when free) in at least
-95 % of the draws, and each draw that misses warned by the fit-quality gate or a statistical
-miss: within 4 sigma (a draw of ~6-11 values misses 3 sigma by chance in ~2-3 % of draws, 4
-sigma in ~0.05 %). The table of docs/measurements.md is this run's."""
+one of them 200: LONG below; issue 25): per case, the truth within 3 reported standard
+uncertainties (every checked value of the draw: each in-band mode's f, zeta, m and the
+absorber's k_a, c_a, J_a when free) in at least 95 % of the draws, and each draw that misses
+warned by the fit-quality gate or a statistical miss: within 4 sigma (a draw of ~6-11 values
+misses 3 sigma by chance in ~2-3 % of draws, 4 sigma in ~0.05 %). The table of
+docs/measurements.md is this run's."""
 
 from __future__ import annotations
 

@@ -49,9 +49,15 @@ def corrugation(
     format: FormatOption = OutputFormat.table,
     out: OutOption = None,
     frequency: Annotated[
-        str,
-        typer.Option("--frequency", help="Frequency grid LO:HI:N in Hz (N points, linear)."),
-    ] = DEFAULT_FREQUENCY,
+        str | None,
+        typer.Option(
+            "--frequency",
+            help="Frequency grid LO:HI:N in Hz (N points, linear). Default: 10:300 Hz in 0.1 "
+            "Hz steps, its top raised to 1.3 x the first two torsion modes and the absorbers' "
+            "(a scaled rig's).",
+            show_default=False,
+        ),
+    ] = None,
     inertia_ratio: Annotated[
         str,
         typer.Option(
@@ -83,7 +89,7 @@ def corrugation(
     problems = []
     grids = {}
     for name, text, lo_min, positive_lo in (
-        ("--frequency", frequency, 0.0, True),
+        ("--frequency", frequency or DEFAULT_FREQUENCY, 0.0, True),
         ("--inertia-ratio", inertia_ratio, 0.0, False),
     ):
         try:
@@ -100,7 +106,7 @@ def corrugation(
             problems.append(str(exc))
     if problems:
         fail_input(problems)
-    f = np.linspace(*grids["--frequency"])
+    f = None if frequency is None else np.linspace(*grids["--frequency"])  # None: the model's
     ratios = np.linspace(*grids["--inertia-ratio"])
 
     from dvatool.io.files import OutputOptions

@@ -90,6 +90,26 @@ class SpeedEnvelope:
     undefined: np.ndarray | None = None
 
 
+def _refined_peak(model, bare, contact, case, installed, op, f, k, g_k, f_k):
+    """The grid peak ``k`` refined between its neighbours by bounded Brent (as the main
+    spectrum's, :func:`dvatool.corrugation.run.spectrum`): at the operating speed the envelope's
+    months are then the main table's. Returns (frequency [Hz], Re G [-])."""
+    from scipy.optimize import minimize_scalar
+
+    m = (bare if case == 0 else model).at(contact)
+    absorbers = [] if case == 0 else installed
+
+    def minus_growth(x: float) -> float:
+        w = np.array([TWO_PI * x])
+        r_xx = m.wheel_longitudinal(w, absorbers) + m.rail_longitudinal(w)
+        return -float(growth_coefficient(w, m.vertical(w), r_xx, op).real[0])
+
+    res = minimize_scalar(
+        minus_growth, bounds=(f[k - 1], f[k + 1]), method="bounded", options={"xatol": 1e-6}
+    )
+    return (float(res.x), float(-res.fun)) if -res.fun > g_k else (f_k, g_k)
+
+
 def speed_envelope(
     config: Config,
     model,
@@ -123,19 +143,23 @@ def speed_envelope(
     for i, v in enumerate(speeds):
         op = operating_point_at(config, float(v), file)
         for case in (0, 1):
-            best = ("", -np.inf, np.nan)
+            best = ("", -np.inf, np.nan, -1, None)
             for c, r_zz, r_xx in receptances:
+                flags = roll_slip_flags(omega, r_xx[case], op)
                 g = growth_coefficient(omega, r_zz[case], r_xx[case], op).real
-                g = np.where(roll_slip_flags(omega, r_xx[case], op), np.nan, g)
+                g = np.where(flags, np.nan, g)
                 maps[case, i] = np.fmax(maps[case, i], g)
                 if np.any(np.isfinite(g)):
                     k = int(np.nanargmax(g))
                     if g[k] > best[1]:
-                        best = (c, float(g[k]), float(f[k]))
+                        best = (c, float(g[k]), float(f[k]), k, flags)
             governing[case].append(best[0])
             if best[0]:
-                peak_g[case, i], peak_f[case, i] = best[1], best[2]
-                months[case, i] = float(model.months(best[1]))
+                c, g_k, f_k, k, flags = best
+                if 0 < k < f.size - 1 and not (flags[k - 1] or flags[k + 1]):
+                    f_k, g_k = _refined_peak(model, bare, c, case, installed, op, f, k, g_k, f_k)
+                peak_g[case, i], peak_f[case, i] = g_k, f_k
+                months[case, i] = float(model.months(g_k))
     return SpeedEnvelope(
         speeds=np.asarray(speeds, dtype=float),
         frequency_hz=f,

@@ -109,7 +109,7 @@ class CorrugationReport:
         return out
 
     def speed_records(self) -> list[dict[str, Any]]:
-        """Per speed of the envelope: the grid peak of Re G over every contact and the months
+        """Per speed of the envelope: the peak of Re G (refined) over every contact and the months
         between grindings, without and with absorbers."""
         e = self.result.envelope
         if e is None:
@@ -303,7 +303,7 @@ class CorrugationReport:
         if r.envelope is not None:
             tables.append(
                 Table(
-                    "Months between grindings vs speed (grid peak of Re G, worst contact)",
+                    "Months between grindings vs speed (peak of Re G refined, worst contact)",
                     SPEED_COLUMNS,
                     self.speed_records(),
                     "speed_envelope",

@@ -597,6 +597,31 @@ class CorrugationResult:
         return self.model.operating_point.speed / self.frequency_hz
 
 
+GRID_REACH = 1.3  # the default grid reaches 1.3 x the highest mode it must show
+GRID_STEP_HZ = 0.1
+
+
+def default_frequency_hz(model: CorrugationModel) -> np.ndarray:
+    """The default frequency grid [Hz]: 10-300 Hz in 0.1 Hz steps (seed Figure 10), its top
+    raised to 1.3 x the highest of the wheelset's first two torsion modes and the modes the
+    absorbers target, so that a mode that governs the growth with absorbers is not left off
+    the grid (a quarter-scale rig's second torsion at 463 Hz: physics.md §5, frequencies 1/e).
+    Every full-scale config shipped keeps 10-300 Hz."""
+    lo, hi, _ = DEFAULT_FREQUENCY
+    tm = model.design.model  # type: ignore[attr-defined]
+    numbers = tm.torsional_mode_numbers
+    targeted = [a.mode for a in model.design.absorbers]  # type: ignore[attr-defined]
+    must = [
+        float(tm.frequencies_hz[tm.mode_position(n)])
+        for n in sorted(set(numbers[:2]) | (set(targeted) & set(numbers)))
+    ]
+    if must:
+        hi = max(hi, GRID_REACH * max(must))
+    hi = float(np.ceil(hi / 10.0) * 10.0)  # a round top, 0.1 Hz steps
+    n = int(round((hi - lo) / GRID_STEP_HZ)) + 1
+    return np.linspace(lo, hi, n)
+
+
 def run_corrugation(
     config: Config,
     file: str | None = None,
@@ -614,8 +639,7 @@ def run_corrugation(
     file = file or config.source
     base = build_corrugation(config, file, design=design, ring_masses=ring_masses)
     if frequency_hz is None:
-        lo, hi, n = DEFAULT_FREQUENCY
-        frequency_hz = np.linspace(lo, hi, n)
+        frequency_hz = default_frequency_hz(base)
     f = np.asarray(frequency_hz, dtype=float)
     omega = TWO_PI * f
     installed = list(base.design.absorbers)  # type: ignore[attr-defined]
@@ -677,6 +701,12 @@ def run_corrugation(
         )
     if np.isinf(without.months):
         warnings.append("without absorbers no wavelength grows (max Re G <= 0 on the grid)")
+    for label, s in (("without absorbers", without), ("with absorbers", with_abs)):
+        if np.isfinite(s.peak_frequency_hz) and s.peak_frequency_hz >= f[-1]:
+            warnings.append(
+                f"{label}: the largest growth is at the grid's top, {f[-1]:.4g} Hz: a larger "
+                "one may lie above it; widen --frequency"
+            )
     return CorrugationResult(
         name=config.name or "",
         model=model,
