@@ -95,15 +95,15 @@ class ReceptanceKernel:
     def host(self, w: np.ndarray, order: int) -> dict[tuple[int, int], list[np.ndarray]]:
         """The host's receptance between every needed station pair, and its derivatives:
         the modal sum of ``phi_k(x) phi_k(y) q_k`` with ``q_k = 1 / (k_k + j omega c_k -
-        omega^2 mu_k)``; the modes far above |omega| that every design shares summed as one
-        power series (:class:`_FarModes`, within 1e-13 of their static residual)."""
+        omega^2 mu_k)``; the modes far from the evaluated frequencies that every design
+        shares summed as one power series (:class:`_FarModes`, within 1e-13 of their static
+        residual)."""
         real = not np.iscomplexobj(w)
         w2 = w * w
         out: dict[tuple[int, int], list] = {p: [0.0] * (order + 1) for p in self.pairs}
         modes: range | np.ndarray = range(len(self.mu))
         if self.series is not None:
-            reach = float(np.max(np.abs(w))) if np.size(w) else 0.0
-            summed = self.series.add(out, w, order, reach)
+            summed = self.series.add(out, w, order)
             if summed is not None:
                 modes = summed
         for k in modes:
@@ -168,98 +168,112 @@ class ReceptanceKernel:
 
 
 SERIES_TOL = 1e-13  # truncation of the far-mode series, relative to their static residual
-SERIES_RATIO = 0.2  # a mode enters the series when |omega| <= SERIES_RATIO omega_k
-SERIES_MIN_MODES = 12  # fewer far modes are cheaper summed one by one
+SERIES_RATIO = 0.35  # a mode enters the series when |omega - c| <= SERIES_RATIO d_k
+SERIES_MIN_MODES = 6  # fewer are cheaper one by one (measured: 5-7 cost the same as the series)
 SERIES_MAX_DEGREE = 40
+SERIES_MAX_ZETA = 0.5  # more heavily damped modes are summed one by one
 
 
 class _FarModes:
-    """The modes far above the evaluated frequencies, shared by every design, as one power
-    series in omega per station pair.
+    """The host modes that every design shares, as one power series per station pair around
+    the centre of the frequencies each call evaluates.
 
-    ``1 / (mu (omega_k^2 + 2 j zeta omega_k omega - omega^2)) = sum_n a_n omega^n`` with
-    ``a_0 = 1 / (mu omega_k^2)``, ``a_1 = -2 j zeta a_0 / omega_k``,
-    ``a_n = (a_(n-2) - 2 j zeta omega_k a_(n-1)) / omega_k^2``; both roots of the
-    denominator have modulus omega_k (zeta < 1), so ``|a_n| <= (n + 1) / (mu omega_k^(n+2))``
-    and for ``|omega| <= rho omega_k`` the sum truncated after degree N is off by at most
-    ``sum_(n>N) (n + 1) rho^n`` times the mode's static compliance ``1 / (mu omega_k^2)``
-    (and its derivatives by ``sum n (n + 1) rho^(n-1)`` / omega_k, ``sum (n-1) n (n + 1)
-    rho^(n-2)`` / omega_k^2). Modes enter when ``|omega| <= SERIES_RATIO omega_k`` for every
-    frequency of the call; N is the smallest degree whose bound (order 2 included) is below
-    ``SERIES_TOL``: the far modes' sum is then exact to 1e-13 of their static residual, far
-    below the peak finder's tolerance (1e-4 in log|R|^2). The coefficients of every prefix of
-    the modes (sorted from the highest) are summed once; an evaluation costs N
-    multiply-adds per station pair instead of a few operations per mode.
+    A mode's ``q(omega) = 1 / (mu (omega_k^2 + 2 j zeta omega_k omega - omega^2))`` has the
+    poles ``p+- = omega_k (j zeta +- sqrt(1 - zeta^2))`` (zeta < 1), so with
+    ``Delta = p+ - p-`` and any centre c (partial fractions, geometric series)
+
+        q(omega) = sum_n a_n (omega - c)^n,
+        a_n = ((p+ - c)^-(n+1) - (p- - c)^-(n+1)) / (mu Delta),
+
+    ``|a_n| <= 2 / (mu |Delta| d^(n+1))`` with ``d = min |p+- - c|``. A call's frequencies
+    lie within r of c (c: the middle of their real parts); a mode enters the series when
+    ``r <= SERIES_RATIO d``, ``omega_k <= 2 d`` and zeta <= SERIES_MAX_ZETA, so with
+    ``rho = r / d`` the sum truncated after degree N is off by at most
+    ``2.31 sum_(n>N) rho^n`` times the mode's static compliance ``1 / (mu omega_k^2)``, its
+    first and second derivatives by ``4.62 sum n rho^(n-1)`` and ``9.24 sum n (n - 1)
+    rho^(n-2)`` times ``1 / (mu omega_k^3)``, ``1 / (mu omega_k^4)`` (``omega_k^2 / (|Delta|
+    d) <= 2 / sqrt(1 - zeta^2) <= 2.31``). N is the smallest degree whose bounds are below
+    ``SERIES_TOL`` for the call's largest rho: the modes in the series are exact to 1e-13 of
+    their static residual, far below the peak finder's tolerance (1e-4 in log|R|^2). Modes far
+    above the band (a fine model's many high modes) all enter around the band's centre; so do
+    those far below it. The coefficients cost O(modes x N) numbers per call; an evaluation
+    costs N multiply-adds per station pair instead of a few array operations per mode.
     """
 
-    def __init__(self, order_k, omega_k, cumulative, scale, n_modes) -> None:
+    def __init__(self, index, poles, inertia, weights, n_modes) -> None:
         self.n_modes = n_modes
-        self.order_k = order_k  # mode indices, highest omega_k first
-        self.omega_k = omega_k  # their omega_k, descending
-        self.cumulative = cumulative  # {pair: (n_far, degree + 1) complex}, scaled by scale^n
-        self.scale = scale
+        self.index = index  # the candidate modes (constant, damped below SERIES_MAX_ZETA)
+        self.poles = poles  # (m, 2) p+, p-
+        self.omega_k = np.abs(poles[:, 0])  # |p+-| = omega_k
+        self.scale = 1.0 / (inertia * (poles[:, 0] - poles[:, 1]))  # 1 / (mu Delta)
+        self.weights = weights  # {pair: (m,) phi_k(x) phi_k(y)}
 
     @classmethod
     def of(cls, phi, pairs, mu, wk, zk, constant) -> _FarModes | None:
-        far = np.flatnonzero(constant & (wk > 0.0) & (zk < 1.0))
+        far = np.flatnonzero(constant & (wk > 0.0) & (zk <= SERIES_MAX_ZETA))
         if far.size < SERIES_MIN_MODES:
             return None
-        far = far[np.argsort(-wk[far], kind="stable")]
-        w, z, m = wk[far], zk[far], mu[far]
-        scale = float(w[-1])  # coefficients in t = omega / scale stay of order 1 / (mu w^2)
-        coef = np.empty((far.size, SERIES_MAX_DEGREE + 1), dtype=complex)
-        c0 = m * w * w
-        c1 = 2j * m * z * w
-        coef[:, 0] = 1.0 / c0
-        coef[:, 1] = -c1 * coef[:, 0] / c0
-        for n in range(2, SERIES_MAX_DEGREE + 1):
-            coef[:, n] = (m * coef[:, n - 2] - c1 * coef[:, n - 1]) / c0
-        coef *= scale ** np.arange(SERIES_MAX_DEGREE + 1)
-        cumulative = {
-            p: np.cumsum((phi[far, p[0]] * phi[far, p[1]])[:, None] * coef, axis=0) for p in pairs
-        }
-        return cls(far, w, cumulative, scale, len(wk))
+        w, z = wk[far], zk[far]
+        root = np.sqrt(1.0 - z * z)
+        poles = w[:, None] * (1j * z[:, None] + np.array([1.0, -1.0]) * root[:, None])
+        weights = {p: phi[far, p[0]] * phi[far, p[1]] for p in pairs}
+        return cls(far, poles, mu[far], weights, len(wk))
 
-    def add(self, out: dict, w: np.ndarray, order: int, reach: float) -> np.ndarray | None:
-        """Add the series of the modes with ``reach <= SERIES_RATIO omega_k`` to ``out``;
+    def add(self, out: dict, w: np.ndarray, order: int) -> np.ndarray | None:
+        """Add the series of the modes that enter it for the frequencies ``w`` to ``out``;
         returns the indices of the modes left to sum one by one (None: series not used)."""
-        count = int(np.searchsorted(-self.omega_k, -reach / SERIES_RATIO, side="right"))
+        if np.size(w) == 0:
+            return None
+        re = np.real(w)
+        c = 0.5 * (float(np.min(re)) + float(np.max(re)))
+        r = float(np.max(np.abs(w - c)))
+        d = np.min(np.abs(self.poles - c), axis=1)
+        enter = (r <= SERIES_RATIO * d) & (self.omega_k <= 2.0 * d)
+        count = int(np.count_nonzero(enter))
         if count < SERIES_MIN_MODES:
             return None
-        # rho rounded up to a multiple of 1/256: the degree is cached, and only grows
-        rho = math.ceil(256.0 * reach / float(self.omega_k[count - 1])) / 256.0
+        # rho rounded up to a multiple of 1/256: the degree is cached
+        rho = math.ceil(256.0 * r / float(np.min(d[enter]))) / 256.0
         degree = _series_degree(rho)
         if degree is None:
             return None
-        t = w / self.scale
+        s = r if r > 0.0 else 1.0  # coefficients of t = (omega - c) / s: terms below rho^n
+        e = 1.0 / (self.poles[enter] - c)  # (count, 2)
+        powers = np.cumprod(np.broadcast_to((e * s)[:, :, None], (count, 2, degree + 1)), axis=2)
+        # a_n s^n = ((e+ s)^(n+1) - (e- s)^(n+1)) / (s mu Delta)
+        coef = (powers[:, 0] - powers[:, 1]) / s
+        coef *= self.scale[enter][:, None]
+        t = (w - c) / s
         real = not np.iscomplexobj(w)
         n = np.arange(degree + 1)
         for p, acc in out.items():
-            c = self.cumulative[p][count - 1, : degree + 1]
-            terms = [_horner(c, t, real)]
+            cp = self.weights[p][enter] @ coef
+            terms = [_horner(cp, t, real)]
             if order >= 1:
-                terms.append(_horner(c[1:] * n[1:], t, real) / self.scale)
+                terms.append(_horner(cp[1:] * n[1:], t, real) / s)
             if order >= 2:
-                terms.append(_horner(c[2:] * (n[2:] * n[1:-1]), t, real) / self.scale**2)
+                terms.append(_horner(cp[2:] * (n[2:] * n[1:-1]), t, real) / s**2)
             for i, v in enumerate(terms):
                 acc[i] = acc[i] + v
         left = np.ones(self.n_modes, dtype=bool)
-        left[self.order_k[:count]] = False
+        left[self.index[enter]] = False
         return np.flatnonzero(left)
 
 
 @functools.lru_cache(maxsize=512)
 def _series_degree(rho: float) -> int | None:
-    """Smallest degree N whose truncation bounds (R, R', R'') are below SERIES_TOL."""
+    """Smallest degree N >= 2 whose truncation bounds (R, R', R'') are below SERIES_TOL."""
     if rho >= 1.0:
         return None
+    if rho == 0.0:
+        return 2
     n = np.arange(SERIES_MAX_DEGREE + 200, dtype=float)
     for degree in range(2, SERIES_MAX_DEGREE + 1):
         tail = n[degree + 1 :]
         bound = max(
-            float(np.sum((tail + 1) * rho**tail)),
-            float(np.sum(tail * (tail + 1) * rho ** (tail - 1))),
-            float(np.sum((tail - 1) * tail * (tail + 1) * rho ** (tail - 2))),
+            2.31 * float(np.sum(rho**tail)),
+            4.62 * float(np.sum(tail * rho ** (tail - 1))),
+            9.24 * float(np.sum(tail * (tail - 1) * rho ** (tail - 2))),
         )
         if bound <= SERIES_TOL:
             return degree

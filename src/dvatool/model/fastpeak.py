@@ -27,6 +27,7 @@ from dvatool.model.design_batch import (
     batch_from_vector,
     column_extremes,
     design_vector,
+    varying_columns,
 )
 from dvatool.model.poles import (
     coupled_poles,
@@ -71,7 +72,9 @@ class PoleSeeds:
 
     def _changes(self, batch: DesignBatch) -> tuple[np.ndarray, np.ndarray]:
         """The design quantities that differ from the nominal (indices into x) and their
-        changes (n, len(used)), without building the whole (n, q) design vector."""
+        changes (n, len(used)), without building the whole (n, q) design vector; of host
+        modal data whose varying columns are known (:func:`note_varying`), only those
+        columns and row 0 are read."""
         used: list[int] = []
         blocks: list[np.ndarray] = []
         start = 0
@@ -79,7 +82,14 @@ class PoleSeeds:
             values = getattr(batch, name)
             width = values.shape[1]
             x0 = self.vector[start : start + width]
-            moved = np.flatnonzero(np.any(values != x0, axis=0))
+            cols = varying_columns(values) if len(values) else None
+            if cols is None:
+                moved = np.flatnonzero(np.any(values != x0, axis=0))
+            else:  # the other columns are row 0's in every row
+                differs = values[0] != x0
+                if cols.size:
+                    differs[cols] = np.any(values[:, cols] != x0[cols], axis=0)
+                moved = np.flatnonzero(differs)
             if moved.size:
                 used.extend(start + moved)
                 blocks.append(values[:, moved] - x0[moved])

@@ -93,12 +93,25 @@ class Study:
         return lo, hi
 
     def batch(self, n: int) -> DesignBatch:
-        """n copies of the nominal design (its host columns noted as constant:
-        :func:`dvatool.model.design_batch.note_varying`)."""
-        batch = self.nominal.rows(np.zeros(n, dtype=int))
-        note_varying(batch.natural_omega, ())
-        note_varying(batch.damping_ratio, ())
-        return batch
+        """n copies of the nominal design. The host's modal data (n, n_modes) are read-only
+        views of the nominal row (no memory per design, whatever the number of modes), noted
+        as constant (:func:`dvatool.model.design_batch.note_varying`); a host parameter
+        builds the array it scatters (:func:`_scale_host`)."""
+        nominal, rows = self.nominal, np.zeros(n, dtype=int)
+        host = {
+            name: np.broadcast_to(getattr(nominal, name)[0], (n, self.model.n_modes))
+            for name in ("natural_omega", "damping_ratio")
+        }
+        for values in host.values():
+            note_varying(values, ())
+        return DesignBatch(
+            inertia=nominal.inertia[rows],
+            stiffness=nominal.stiffness[rows],
+            damping=nominal.damping[rows],
+            loss_factor=nominal.loss_factor[rows],
+            temperature=None if nominal.temperature is None else nominal.temperature[rows],
+            **host,
+        )
 
 
 def make_study(
@@ -305,7 +318,7 @@ def _scale_absorbers(attribute: str) -> Callable[[Study, DesignBatch, np.ndarray
 def _scale_host(attribute: str) -> Callable[[Study, DesignBatch, np.ndarray], DesignBatch]:
     def apply(study: Study, batch: DesignBatch, values: np.ndarray) -> DesignBatch:
         before = getattr(batch, attribute)
-        columns = before.copy()
+        columns = np.array(before)  # writable (a study's batch holds read-only views)
         v = np.asarray(values, dtype=float)
         columns[:, study.mode_position] *= v if v.ndim == 1 else v[:, 0]
         varying = varying_columns(before)
