@@ -38,7 +38,7 @@ class ReceptanceKernel:
         self.r2 = system.rolling_radius**2
         mu = system.modal_inertias
         wk, zk = batch.natural_omega, batch.damping_ratio
-        self.mu = [float(m) for m in mu]
+        self.mu = np.asarray(mu, dtype=float).tolist()
         nm = system.n_modes
         if self.n:
             (w_lo, w_hi), (z_lo, z_hi) = column_extremes(wk), column_extremes(zk)
@@ -47,8 +47,8 @@ class ReceptanceKernel:
             constant = np.ones(nm, dtype=bool)
         first_w = wk[0] if self.n else np.zeros(nm)
         first_z = zk[0] if self.n else np.zeros(nm)
-        self.stiff = [float(mu[k] * first_w[k] ** 2) for k in range(nm)]
-        self.visc = [float(2.0 * mu[k] * first_z[k] * first_w[k]) for k in range(nm)]
+        self.stiff = (mu * first_w**2).tolist()
+        self.visc = (2.0 * mu * first_z * first_w).tolist()
         self.varying = [int(k) for k in np.flatnonzero(~constant)]  # per-design host modes
         for k in self.varying:
             self.stiff[k] = mu[k] * wk[:, k] ** 2
@@ -64,12 +64,9 @@ class ReceptanceKernel:
         self.ring = _ring_columns(system, batch)
         self.where, self.phi, self.pairs = _station_pairs(system.shapes)
         # per mode, the station pairs it reaches and phi_k(x) phi_k(y) (None: exactly 1)
+        products = [(p, (self.phi[:, p[0]] * self.phi[:, p[1]]).tolist()) for p in self.pairs]
         self.weights = [
-            [
-                (p, None if w == 1.0 else w)
-                for p in self.pairs
-                if (w := float(self.phi[k, p[0]] * self.phi[k, p[1]])) != 0.0
-            ]
+            [(p, None if w[k] == 1.0 else w[k]) for p, w in products if w[k] != 0.0]
             for k in range(nm)
         ]
         self.series = _FarModes.of(self.phi, self.pairs, mu, first_w, first_z, constant)
@@ -243,18 +240,21 @@ class _FarModes:
         # a_n s^n = ((e+ s)^(n+1) - (e- s)^(n+1)) / (s mu Delta)
         coef = (powers[:, 0] - powers[:, 1]) / s
         coef *= self.scale[enter][:, None]
-        t = (w - c) / s
-        real = not np.iscomplexobj(w)
+        # every pair's polynomial and its derivatives as one product with the powers of t
         n = np.arange(degree + 1)
-        for p, acc in out.items():
+        blocks = []
+        for p in out:
             cp = self.weights[p][enter] @ coef
-            terms = [_horner(cp, t, real)]
+            blocks.append(cp)
             if order >= 1:
-                terms.append(_horner(cp[1:] * n[1:], t, real) / s)
+                blocks.append(np.concatenate([cp[1:] * n[1:], [0.0]]) / s)
             if order >= 2:
-                terms.append(_horner(cp[2:] * (n[2:] * n[1:-1]), t, real) / s**2)
-            for i, v in enumerate(terms):
-                acc[i] = acc[i] + v
+                blocks.append(np.concatenate([cp[2:] * (n[2:] * n[1:-1]), [0.0, 0.0]]) / s**2)
+        values = _horner_rows(np.stack(blocks), np.ravel((w - c) / s))
+        shape = np.shape(w)
+        for j, acc in enumerate(out.values()):
+            for i in range(order + 1):
+                acc[i] = acc[i] + values[j * (order + 1) + i].reshape(shape)
         left = np.ones(self.n_modes, dtype=bool)
         left[self.index[enter]] = False
         return np.flatnonzero(left)
@@ -280,22 +280,23 @@ def _series_degree(rho: float) -> int | None:
     return None
 
 
-def _horner(c: np.ndarray, t, real: bool):
-    """sum_n c_n t^n (c complex); real t in two real Horner chains."""
-    if real:
-        re = np.full(np.shape(t), c[-1].real)
-        im = np.full(np.shape(t), c[-1].imag)
-        for v in c[-2::-1]:
-            re *= t
-            re += v.real
-            im *= t
-            im += v.imag
-        return complex_of_parts(re, im)
-    acc = np.full(np.shape(t), c[-1], dtype=complex)
-    for v in c[-2::-1]:
-        acc *= t
-        acc += v
-    return acc
+def _horner_rows(c: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Every row of ``c`` (B, N + 1) complex as a polynomial ``sum_n c[b, n] t^n`` at ``t``
+    (m,): (B, m) complex, by one Horner chain over all rows (two real chains for real t)."""
+    if np.iscomplexobj(t):
+        acc = np.repeat(c[:, -1:], t.size, axis=1)
+        for i in range(c.shape[1] - 2, -1, -1):
+            acc *= t
+            acc += c[:, i : i + 1]
+        return acc
+    re = np.repeat(c.real[:, -1:], t.size, axis=1)
+    im = np.repeat(c.imag[:, -1:], t.size, axis=1)
+    for i in range(c.shape[1] - 2, -1, -1):
+        re *= t
+        re += c.real[:, i : i + 1]
+        im *= t
+        im += c.imag[:, i : i + 1]
+    return complex_of_parts(re, im)
 
 
 def _ring_columns(system: PeakSystem, batch: DesignBatch) -> list[tuple | None]:
