@@ -173,7 +173,8 @@ SERIES_MAX_ZETA = 0.5  # more heavily damped modes are summed one by one
 
 class _FarModes:
     """The host modes that every design shares, as one power series per station pair around
-    the centre of the frequencies each call evaluates.
+    the centre of the frequencies each call evaluates (exact, to 1e-13, for the terms of the
+    modal sum of physics.md §1 that it replaces).
 
     A mode's ``q(omega) = 1 / (mu (omega_k^2 + 2 j zeta omega_k omega - omega^2))`` has the
     poles ``p+- = omega_k (j zeta +- sqrt(1 - zeta^2))`` (zeta < 1), so with
