@@ -200,6 +200,7 @@ def ring_monte_carlo(repeat: int = 5) -> None:
     sensitivity FILE --monte-carlo 20000 -f json``, ring sizing included, in fresh processes,
     alternating); then, on 40 of the designs, against the dense-grid band peak of
     :func:`dvatool.ring.receptance.band_peaks` (the ``dvatool ring`` definition)."""
+    from dvatool.design.absorber import _PEAKS as absorber_memo
     from dvatool.design.run import run_design
     from dvatool.ring.receptance import band_peaks
     from dvatool.sensitivity import run as sr
@@ -216,6 +217,9 @@ def ring_monte_carlo(repeat: int = 5) -> None:
     t_study = timed(lambda: se.ring_study(config, library, rings=rings))[:2]
     rows_d, rows_mc = [], []
     for _ in range(repeat):
+        # a cold design, as the command pays it: run_design remembers its band peaks by value
+        # (dvatool.design.absorber._PEAKS), and a repeat in one process would time that memo
+        absorber_memo.clear()
         rows_d.append(timed(lambda: run_design(config))[:2])
         # each run from the study as ring_study builds it (its poles over temperature found
         # by the run itself, as in a user's command)
