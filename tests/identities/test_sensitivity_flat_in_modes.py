@@ -10,7 +10,8 @@ and the same Monte Carlo figures, on a family of generated hosts: several mode c
 modes far above the band or crowded just above it, the host scattered or not, and a ring on a
 21-mode shaft line. Tolerances: R to 1e-11 relative (the series is exact to 1e-13 of the far
 modes' static residual), the attenuations to 1e-4 dB (seen: 3e-12 dB; the peak finder stops
-within ~1e-5 of log|R|^2 of a maximum; physics.md §2 asks for 0.01 dB).
+within ~1e-5 of log|R|^2 of a maximum; physics.md §2 asks for 0.01 dB). And, with Hypothesis,
+the series against the plain modal sum within the truncation bound its docstring states.
 """
 
 from __future__ import annotations
@@ -22,11 +23,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from dvatool.config import load_config, parse_config
 from dvatool.design.run import run_design
 from dvatool.materials.models import shipped_library
 from dvatool.model import batch_receptance as br
+from dvatool.model.design_batch import DesignBatch, PeakSystem
 from dvatool.model.wheelset import TWO_PI
 from dvatool.ring.mounted import RingSpring
 from dvatool.sensitivity import run as sr
@@ -232,3 +236,68 @@ def test_a_study_batch_holds_no_host_array_per_design():
     assert np.all(
         np.delete(scattered.natural_omega, k, axis=1) == study.model.omega[np.arange(30) != k]
     )
+
+
+def _modal_terms(w, wk, zk, mu, phi2):
+    """phi_k^2 q_k and its first two omega-derivatives, mode by mode (n, m), in closed form:
+    ``q = 1 / D``, ``D = mu (omega_k^2 - omega^2 + 2 j zeta omega_k omega)`` (physics.md §1),
+    ``q' = -D' / D^2``, ``q'' = (2 D'^2 - D D'') / D^3``."""
+    w = np.asarray(w)[:, None]
+    d = mu * (wk**2 - w**2 + 2j * zk * wk * w)
+    d1 = mu * (-2.0 * w + 2j * zk * wk)
+    d2 = -2.0 * mu
+    return [phi2 / d, -phi2 * d1 / d**2, phi2 * (2.0 * d1**2 - d * d2) / d**3]
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    n_far=st.integers(6, 40),
+    seed=st.integers(0, 2**31 - 1),
+    zeta_max=st.sampled_from([0.0, 0.01, 0.2, 0.5]),
+    width=st.floats(0.0, 0.3),
+    imag=st.sampled_from([0.0, 0.05]),
+    below=st.booleans(),
+)
+def test_far_mode_series_is_within_its_stated_bound(n_far, seed, zeta_max, width, imag, below):
+    """The series of the modes that enter it against their one-by-one sum: R, R', R'' off by at
+    most 1e-13 of the entering modes' static residual sum |phi^2| / (mu omega_k^(2+i)) (its
+    docstring's bound), plus the round-off of the plain sum; undamped to zeta = 0.5 modes,
+    far above and (``below``) far below the frequencies, real and complex frequencies."""
+    rng = np.random.default_rng(seed)
+    centre = 2 * np.pi * 300.0
+    radius = width * centre
+    near = np.array([0.5, 1.2]) * centre  # near the frequencies: one by one or not
+    far_hi = centre * np.exp(rng.uniform(np.log(2.2), np.log(40.0), n_far))
+    far_lo = centre * rng.uniform(0.02, 0.2, n_far // 3) if below else np.zeros(0)
+    wk = np.concatenate([[0.0], near, far_hi, far_lo])
+    m = wk.size
+    zk = np.where(wk > 0, rng.uniform(0.0, zeta_max, m), 0.0)
+    mu = rng.uniform(0.01, 1.0, m)
+    phi = rng.uniform(-1.0, 1.0, (m, 1))
+    phi[0] = 1.0
+    system = PeakSystem(shapes=phi, modal_inertias=mu, rolling_radius=1.0)
+    n = 64
+    w = centre + rng.uniform(-radius, radius, n) + 1j * imag * centre * rng.uniform(0, 1, n)
+    if imag == 0.0:
+        w = w.real
+    empty = np.zeros((n, 0))
+    batch = DesignBatch(empty, empty, empty, empty, np.tile(wk, (n, 1)), np.tile(zk, (n, 1)))
+    kernel = br.ReceptanceKernel(system, batch)
+    assert kernel.series is not None
+    left = kernel.series.add({(0, 0): [0.0] * 3}, w, 2)
+    assert left is not None  # the far modes are far enough to enter
+    entered = np.setdiff1d(np.arange(m), left)
+    assert np.all(wk[entered] > 0) and np.isin(np.arange(3, 3 + n_far), entered).all()
+    got = kernel.host(w, 2)[(0, 0)]
+    terms = _modal_terms(w, wk[1:], zk[1:], mu[1:], phi[1:, 0] ** 2)
+    rigid = [-1.0 / (mu[0] * w**2), 2.0 / (mu[0] * w**3), -6.0 / (mu[0] * w**4)]
+    # round-off of the plain sum: each term to its denominator's condition (an undamped mode
+    # close to a frequency cancels in omega_k^2 - omega^2)
+    v = w[:, None]
+    den = np.abs(wk[1:] ** 2 - v**2 + 2j * zk[1:] * wk[1:] * v)
+    cond = 3.0 * (wk[1:] ** 2 + np.abs(v) ** 2) / den
+    for i in range(3):
+        want = terms[i].sum(axis=1) + rigid[i]
+        static = np.sum(phi[entered, 0] ** 2 / (mu[entered] * wk[entered] ** (2 + i)))
+        roundoff = 1e-13 * ((np.abs(terms[i]) * cond).sum(axis=1) + np.abs(rigid[i]))
+        assert np.all(np.abs(got[i] - want) <= 1e-13 * static + roundoff), i
