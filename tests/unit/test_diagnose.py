@@ -248,3 +248,24 @@ def test_flat_roughness_has_nothing_to_attribute(tmp_path):
     assert r.exit_code == 0, r.output
     assert json.loads(r.stdout)["wavelengths"] == []
     assert "no corrugation to attribute" in r.stderr
+
+
+def test_a_header_alone_is_one_line_and_nothing_else(tmp_path):
+    for header, need in (("distance_m,roughness_m", "256"), ("wavelength_m,level_db", "7")):
+        path = _write(tmp_path, header + "\n")
+        r = _diagnose("--roughness", path, "--speed", "10")
+        assert r.exit_code == 2
+        assert r.stderr.strip().splitlines() == [f"error: {path}: 0 points: a " + (
+            "record" if need == "256" else "spectrum") + f" needs at least {need}"]  # fmt: skip
+
+
+def test_a_record_in_mm_still_writes_its_figure(tmp_path):
+    """distance_m in mm (2 m spacing): a warning, and --out writes every file (the figure had no
+    EN 15610 band to draw and raised IndexError)."""
+    x = np.arange(3000) * 2.0
+    path = _write(tmp_path, _record(x, 10e-6 * np.sin(2 * np.pi * x / 167.6)))
+    out = tmp_path / "out"
+    r = _diagnose("--roughness", path, "--speed", "10", "--out", str(out))
+    assert r.exit_code == 0, r.output
+    assert "is distance_m in mm (x 1e-3)?" in r.stderr
+    assert (out / "roughness.png").stat().st_size > 10_000

@@ -120,13 +120,25 @@ def plot_roughness(result: DiagnoseResult) -> Any:
     ax = axes[0]
     order = np.argsort(lam_b)
     lam_s, lev_s = lam_b[order], lev_b[order]
-    mid = np.sqrt(lam_s[1:] * lam_s[:-1]) if lam_s.size > 1 else lam_s
-    half = np.sqrt(lam_s[1] / lam_s[0]) if lam_s.size > 1 else 2.0 ** (1 / 6)
-    edges = np.concatenate([[lam_s[0] / half], mid, [lam_s[-1] * half]])
-    ax.stairs(lev_s, edges, baseline=None, color="k", lw=1.4, label="roughness level per band")
-    ax.plot(lam_s, lev_s, "k.", ms=4)
     s_lo, s_hi = rough.wavelength_range_m
-    lo, hi = min(float(edges[0]), s_lo) / 1.15, max(float(edges[-1]), s_hi) * 1.15
+    if lam_s.size:
+        mid = np.sqrt(lam_s[1:] * lam_s[:-1]) if lam_s.size > 1 else lam_s
+        half = np.sqrt(lam_s[1] / lam_s[0]) if lam_s.size > 1 else 2.0 ** (1 / 6)
+        edges = np.concatenate([[lam_s[0] / half], mid, [lam_s[-1] * half]])
+        ax.stairs(lev_s, edges, baseline=None, color="k", lw=1.4, label="roughness level per band")
+        ax.plot(lam_s, lev_s, "k.", ms=4)
+        lo, hi = min(float(edges[0]), s_lo) / 1.15, max(float(edges[-1]), s_hi) * 1.15
+    else:  # e.g. a record in mm read as m: no EN 15610 band (1 m ... 3.2 mm) within it
+        ax.text(
+            0.5,
+            0.5,
+            "no one-third-octave band (EN 15610, 1 m to 3.2 mm) within this record's wavelengths",
+            transform=ax.transAxes,
+            ha="center",
+            va="center",
+            fontsize=8,
+        )
+        lo, hi = s_lo / 1.15, s_hi * 1.15
     if record:
         nu, s, b = rough.wavenumber, rough.psd, rough.background
         keep = nu > 0
@@ -156,12 +168,16 @@ def plot_roughness(result: DiagnoseResult) -> Any:
         _number_peaks(
             ax2, rough.peaks, [np.interp(1.0 / p.wavelength_m, nu, psd_db) for p in rough.peaks], 4
         )
-    _number_peaks(
-        ax,
-        rough.peaks,
-        [np.interp(np.log(p.wavelength_m), np.log(lam_b[::-1]), lev_b[::-1]) for p in rough.peaks],
-        5,
-    )
+    if lam_b.size:
+        _number_peaks(
+            ax,
+            rough.peaks,
+            [
+                np.interp(np.log(p.wavelength_m), np.log(lam_b[::-1]), lev_b[::-1])
+                for p in rough.peaks
+            ],
+            5,
+        )
     for a in axes:
         a.set_xscale("log")
         a.set_xlim(hi, lo)
@@ -171,7 +187,8 @@ def plot_roughness(result: DiagnoseResult) -> Any:
             _mark_mechanisms(a, result, speed, lo, hi)
             top = a.secondary_xaxis("top", functions=(_over(speed), _over(speed)))
             top.set_xlabel(f"frequency at {speed:g} m/s [Hz]")
-        a.legend(fontsize=7, loc="upper right")
+        if a.get_legend_handles_labels()[0]:
+            a.legend(fontsize=7, loc="upper right")
     ax.set_ylabel("roughness level [dB re 1 µm]")
     ax.set_title(
         wrap_title(

@@ -197,7 +197,10 @@ def read_roughness(path: str | Path) -> tuple[str, np.ndarray, np.ndarray]:
     cols = [names.index(c) for c in FORMS[form]]
     body = "\n".join(line for _, line in rows[1:])
     try:  # the fast path: every line well formed
-        arr = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2, dtype=float)
+        if not body.strip():
+            arr = np.zeros((0, len(names)))  # a header alone: "0 points" below
+        else:
+            arr = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2, dtype=float)
         if arr.shape[1] != len(names):
             raise ValueError
         data = arr[:, cols]
