@@ -332,7 +332,9 @@ def diagnose_one(
         candidates=candidates,
         growth=g_at,
         growth_with=g_at_with,
-        verdict=verdict(candidates, design, f),
+        verdict=verdict(candidates, design, f)
+        if grid is None or np.isfinite(g_at)
+        else roll_slip_verdict(candidates, design, f, g_at_with),
     )
 
 
@@ -358,6 +360,43 @@ def _name(c: Candidate) -> str:
     return {"p2": "the P2 resonance", "pinned-pinned": "the rail's pinned-pinned resonance"}.get(
         c.kind, c.kind
     )
+
+
+def roll_slip_verdict(
+    candidates: list[Candidate], design: Any, frequency_hz: float, growth_with: float | None
+) -> str:
+    """The verdict where, without absorbers, the growth model is undefined at the measured
+    frequency: the creep loop ``1 + (beta/V) j omega R_xx`` is unstable (self-excited roll-slip,
+    the contact sticking and slipping periodically: seed §4, the rutting regime). R_xx is the
+    wheelset's torsion (r^2 H) plus the rail, so the roll-slip is torsional: the mechanisms are
+    not ranked by a growth that does not exist, and the nearest torsion mode is named."""
+    torsion = sorted(
+        (c for c in candidates if c.kind == "torsion"),
+        key=lambda c: abs(np.log(frequency_hz / c.frequency_hz)),
+    )
+    head = (
+        f"Roll-slip at {frequency_hz:.4g} Hz without absorbers at this speed: the creep loop is "
+        "unstable (the contact sticks and slips periodically, seed §4), so the linear growth "
+        "model does not hold there and does not rank the mechanisms"
+    )
+    if not torsion:
+        return head + "; no torsion mode is near: attribution uncertain."
+    t = torsion[0]
+    off = 100.0 * (frequency_hz / t.frequency_hz - 1.0)
+    cause = (
+        f". R_xx, whose loop is unstable, is the wheelset's torsion: torsion mode {t.mode} "
+        f"({t.frequency_hz:.4g} Hz, {off:+.1f} %) is the nearest"
+    )
+    if growth_with is not None and np.isfinite(growth_with):
+        effect = (
+            "; with the configured absorbers the loop is stable at this frequency (Re G "
+            f"{growth_with:.3e} per passage): a torsional absorber addresses this corrugation."
+        )
+    elif design.absorbers:
+        effect = "; the configured absorbers do not stabilise it at this frequency."
+    else:
+        effect = f"; a torsional absorber tuned to mode {t.mode} is indicated (none is configured)."
+    return head + cause + effect
 
 
 def verdict(candidates: list[Candidate], design: Any, frequency_hz: float) -> str:
@@ -494,6 +533,13 @@ def run_diagnose(
         diagnose_one(config, design, corrugation, found, wl, v, file, whirls.get(v))
         for wl, v in zip(wavelengths, speeds, strict=True)
     ]
+    for d in diagnoses:
+        if growth and d.growth is not None and not np.isfinite(d.growth):
+            warnings.append(
+                f"{d.wavelength_m:.4g} m at {d.speed:g} m/s: roll-slip without absorbers at "
+                f"{d.frequency_hz:.4g} Hz (the creep loop is unstable): the linear growth model "
+                "does not hold there (dvatool corrugation --speeds maps where)"
+            )
     if roughness is not None:
         from dataclasses import replace
 
