@@ -3,10 +3,11 @@
 Scaling a config and its measured roughness by the length factor e (``dvatool scale``) and
 diagnosing at the same speed must give the same peaks and verdicts: wavelengths and
 amplitudes x e, levels re 1 um + 20 log10 e, excess over the background unchanged, each
-candidate mechanism's frequency x 1/e (the P2 resonance within its 1,200-point grid's spacing,
-0.21 %), the same kinds in the same order. Before the P2 search followed the scale, a
-quarter-scale rig had no P2 candidate at all (it was searched between 20 and 250 Hz; the rig's
-is at 270 Hz).
+candidate mechanism's frequency x 1/e, and its growth figures the same (every peak refined
+between its grid's points: 1e-6), the same kinds in the same order. Before the P2 search
+followed the scale, a quarter-scale rig had no P2 candidate at all (it was searched between 20
+and 250 Hz; the rig's is at 270 Hz); before the peaks were refined, the growth figures differed
+by up to 0.8 % between the scales.
 """
 
 from __future__ import annotations
@@ -62,5 +63,11 @@ def test_the_same_mechanisms_at_frequencies_over_e(pair):
         assert [(c["kind"], c["mode"]) for c in b["candidates"]] == kinds
         assert ("p2", None) in kinds
         for ca, cb in zip(a["candidates"], b["candidates"], strict=True):
-            tol = 0.0022 if ca["kind"] == "p2" else 1e-6
-            assert cb["frequency_hz"] == pytest.approx(ca["frequency_hz"] / E, rel=tol)
+            assert cb["frequency_hz"] == pytest.approx(ca["frequency_hz"] / E, rel=1e-6)
+            ref = cb["reference_frequency_hz"]
+            assert ref == pytest.approx(ca["reference_frequency_hz"] / E, rel=1e-6)
+            for key in ("growth_peak", "growth_band_max", "growth_peak_with"):
+                if ca[key] is None:
+                    assert cb[key] is None
+                else:
+                    assert cb[key] == pytest.approx(ca[key], rel=1e-5), key

@@ -49,12 +49,12 @@ def test_vanishing_speed_gives_the_modes_at_rest():
 
 @pytest.mark.parametrize("which", ["backward", "forward"])
 def test_a_wavelength_on_a_whirl_is_that_whirl_with_no_offset(which):
-    speed = 20.0
+    speed = 10.0
     first = bending(
-        run("diagnose", CONFIG, "--wavelength", "0.133", "--speed", "20")["wavelengths"][0]
+        run("diagnose", CONFIG, "--wavelength", "0.0665", "--speed", "10")["wavelengths"][0]
     )
     f = first[2][f"whirl_{which}_hz"]
-    d = run("diagnose", CONFIG, "--wavelength", repr(speed / f), "--speed", "20")["wavelengths"][0]
+    d = run("diagnose", CONFIG, "--wavelength", repr(speed / f), "--speed", "10")["wavelengths"][0]
     top = d["candidates"][0]
     assert (top["kind"], top["mode"], top["whirl"]) == ("bending-antisymmetric", 2, which)
     assert top["offset"] == pytest.approx(0.0, abs=1e-12)

@@ -273,14 +273,18 @@ def test_a_record_in_mm_still_writes_its_figure(tmp_path):
 
 def test_roll_slip_is_said_not_ranked_through():
     """0.32 m at 20 m/s (62.5 Hz) on the metro curve: without absorbers the creep loop is
-    unstable (roll-slip, Re G undefined); the verdict said "a torsional absorber does not
-    address this corrugation" from a bending mode winning by nearness alone."""
+    unstable at every frequency (roll-slip, Re G undefined); the verdict said "a torsional
+    absorber does not address this corrugation" from a bending mode winning by nearness."""
     r = _diagnose("--wavelength", "0.32", "--speed", "20", "--format", "json")
     assert r.exit_code == 0, r.output
     d = json.loads(r.stdout)
     w = d["wavelengths"][0]
     assert w["growth"] is None and w["growth_with"] > 0
-    assert w["verdict"].startswith("Roll-slip at 62.5 Hz without absorbers at this speed")
+    assert w["verdict"].startswith(
+        "Roll-slip at every frequency from 50.7 to 173.8 Hz without absorbers"
+    )
     assert "torsion mode 1 (58.62 Hz, +6.6 %) is the nearest" in w["verdict"]
     assert w["verdict"].endswith("a torsional absorber addresses this corrugation.")
-    assert any("roll-slip without absorbers at 62.5 Hz" in x for x in d["warnings"])
+    assert any(
+        "roll-slip without absorbers at every frequency from 50.7" in x for x in d["warnings"]
+    )

@@ -124,8 +124,9 @@ def p2_frequency_hz(model: Any) -> float | None:
     roughness, ``|1 / (R_zz^wheel + R_zz^rail + 1 / k_c)|``, between a quarter and four times
     :func:`p2_estimate_hz` (the unsprung mass on the track's stiffness: at full scale about
     20-250 Hz, at a quarter-scale rig 4 x that), at the first contact; None if there is none.
-    The grid is log-spaced and anchored at 20 Hz (1,200 points from 20 to 250 Hz), so a
-    resonance is found on the same grid points at every scale that has them. [Hz]"""
+    The grid is log-spaced and anchored at 20 Hz (1,200 points from 20 to 250 Hz); its
+    maximum is refined between its neighbours (bounded Brent), so that the resonance does not
+    depend on where the grid's points fall. [Hz]"""
     f0, f1, n = P2_GRID
     lo, step = np.log10(f0), (np.log10(f1) - np.log10(f0)) / (n - 1)  # as np.geomspace
     est = p2_estimate_hz(model)
@@ -137,7 +138,20 @@ def p2_frequency_hz(model: Any) -> float | None:
     w = TWO_PI * f
     force = np.abs(1.0 / (model.vertical(w) + 1.0 / model.contact.stiffness))
     peaks = np.flatnonzero((force[1:-1] > force[:-2]) & (force[1:-1] >= force[2:])) + 1
-    return float(f[peaks[0]]) if peaks.size else None
+    if not peaks.size:
+        return None
+    from scipy.optimize import minimize_scalar
+
+    k = int(peaks[0])  # refined between the grid's neighbours (the same at every scale)
+
+    def minus_force(x: float) -> float:
+        wx = np.array([TWO_PI * x])
+        return -float(np.abs(1.0 / (model.vertical(wx) + 1.0 / model.contact.stiffness))[0])
+
+    res = minimize_scalar(
+        minus_force, bounds=(f[k - 1], f[k + 1]), method="bounded", options={"xatol": 1e-7 * f[k]}
+    )
+    return float(res.x) if -res.fun > force[k] else float(f[k])
 
 
 def _torsion_change_db(design: Any, frequency_hz: float) -> float | None:
@@ -168,9 +182,62 @@ def _growth_grid(config: Config, model: Any, speed: float, f_lo: float, f_hi: fl
     return f, e.growth_without[0], e.growth_with[0]
 
 
-def _band_peak(f: np.ndarray, g: np.ndarray, centre: float) -> tuple[float | None, float]:
+def _growth_point(config: Config, model: Any, speed: float, file: str):
+    """Re G [-] at one frequency [Hz], the worst contact, without (case 0) or with (case 1) the
+    absorbers, at ``speed`` [m/s]: the grid's quantity (:func:`_growth_grid`, a contact in
+    roll-slip left out, NaN when all are) between its points."""
+    from dvatool.corrugation.envelope import operating_point_at
+    from dvatool.corrugation.growth import growth_coefficient, roll_slip_flags
+
+    op = operating_point_at(config, float(speed), file)
+    installed = list(model.design.absorbers)
+    bare = model
+    if model.ring_masses:
+        from dvatool.corrugation.run import build_corrugation
+
+        bare = build_corrugation(config, file, design=model.design)
+
+    def at(f_hz: float, case: int) -> float:
+        w = np.array([TWO_PI * f_hz])
+        out = np.nan
+        for c in model.contacts:
+            m, m0 = model.at(c), bare.at(c)
+            r_zz = (m0 if case == 0 else m).vertical(w)
+            r_xx = m.wheel_longitudinal(w, [] if case == 0 else installed) + m.rail_longitudinal(w)
+            if roll_slip_flags(w, r_xx, op)[0]:
+                continue
+            out = np.fmax(out, float(growth_coefficient(w, r_zz, r_xx, op).real[0]))
+        return float(out)
+
+    return at
+
+
+def _refine(f: np.ndarray, g: np.ndarray, k: int, point) -> tuple[float, float]:
+    """Re G [-] and frequency [Hz] of the grid's local maximum ``k`` refined between its
+    neighbours by bounded Brent on ``point`` (as ``dvatool corrugation`` refines its peaks), so
+    that the peak does not depend on where the grid's points fall (a full-scale wheelset and
+    its scaled rig, physics.md §5). Without ``point`` or finite neighbours: the grid's."""
+    from scipy.optimize import minimize_scalar
+
+    if point is None or not (0 < k < f.size - 1) or not np.all(np.isfinite(g[k - 1 : k + 2])):
+        return float(g[k]), float(f[k])
+    res = minimize_scalar(
+        lambda x: -point(x),
+        bounds=(float(f[k - 1]), float(f[k + 1])),
+        method="bounded",
+        options={"xatol": 1e-7 * float(f[k])},
+    )
+    if np.isfinite(res.fun) and -res.fun > g[k]:
+        return float(-res.fun), float(res.x)
+    return float(g[k]), float(f[k])
+
+
+def _band_peak(
+    f: np.ndarray, g: np.ndarray, centre: float, point=None
+) -> tuple[float | None, float]:
     """The largest interior local maximum of Re G in the band around ``centre`` [Hz] and its
-    frequency; without one (the band on a neighbour's flank) Re G at ``centre`` itself."""
+    frequency, refined (:func:`_refine`, ``point``: Re G at one frequency); without one (the
+    band on a neighbour's flank) Re G at ``centre`` itself."""
     inside = np.flatnonzero((f >= centre / BAND) & (f <= centre * BAND))
     if inside.size < 3:
         return None, centre
@@ -181,12 +248,29 @@ def _band_peak(f: np.ndarray, g: np.ndarray, centre: float) -> tuple[float | Non
         at = float(np.interp(centre, f, g))
         return (at if np.isfinite(at) else None), centre
     k = interior[int(np.argmax(gi[interior]))]
-    return float(gi[k]), float(f[inside[k]])
+    return _refine(f, g, int(inside[k]), point)
 
 
-def _band_max(f: np.ndarray, g: np.ndarray, centre: float) -> float | None:
-    inside = (f >= centre / BAND) & (f <= centre * BAND) & np.isfinite(g)
-    return float(np.max(g[inside])) if np.any(inside) else None
+def _band_max(f: np.ndarray, g: np.ndarray, centre: float, point=None) -> float | None:
+    """The largest Re G over the band around ``centre`` [Hz], an interior maximum refined as
+    :func:`_refine`. [-]"""
+    inside = np.flatnonzero((f >= centre / BAND) & (f <= centre * BAND) & np.isfinite(g))
+    if inside.size == 0:
+        return None
+    k = int(inside[np.argmax(g[inside])])
+    if f[max(k - 1, 0)] >= centre / BAND and f[min(k + 1, f.size - 1)] <= centre * BAND:
+        return _refine(f, g, k, point)[0]
+    if point is not None:  # the largest at an edge: the band's exact edges, not grid points
+        edges = [point(centre / BAND), point(centre * BAND)]
+        interior = inside[(inside > 0) & (inside < f.size - 1)]
+        best = max((x for x in edges if np.isfinite(x)), default=-np.inf)
+        top = [
+            _refine(f, g, int(j), point)[0]
+            for j in interior
+            if g[j] > g[j - 1] and g[j] >= g[j + 1] and np.isfinite(g[j])
+        ]
+        return float(max([best, *top])) if np.isfinite(max([best, *top])) else float(g[k])
+    return float(g[k])
 
 
 def mechanisms(config: Config, design: Any, corrugation: Any, file: str) -> list[dict[str, Any]]:
@@ -284,6 +368,14 @@ def diagnose_one(
         lo = min([f] + [c["frequency_hz"] for c in near]) / (BAND * 1.05)
         hi = max([f] + [c["frequency_hz"] for c in near]) * BAND * 1.05
         grid = _growth_grid(config, corrugation, speed, lo, hi, file)
+        point = _growth_point(config, corrugation, speed, file)
+
+        def without(x: float) -> float:
+            return point(x, 0)
+
+        def with_(x: float) -> float:
+            return point(x, 1)
+
     candidates = []
     for c in near:
         peak = peak_with = band_max = None
@@ -295,9 +387,9 @@ def diagnose_one(
         centre = ref
         if modelled:
             fg, g0, g1 = grid
-            peak, ref = _band_peak(fg, g0, c["frequency_hz"])
-            band_max = _band_max(fg, g0, c["frequency_hz"])
-            peak_with = _band_max(fg, g1, c["frequency_hz"])
+            peak, ref = _band_peak(fg, g0, c["frequency_hz"], without)
+            band_max = _band_max(fg, g0, c["frequency_hz"], without)
+            peak_with = _band_max(fg, g1, c["frequency_hz"], with_)
         candidates.append(
             Candidate(
                 kind=c["kind"],
@@ -334,7 +426,13 @@ def diagnose_one(
         growth_with=g_at_with,
         verdict=verdict(candidates, design, f)
         if grid is None or np.isfinite(g_at)
-        else roll_slip_verdict(candidates, design, f, g_at_with),
+        else roll_slip_verdict(
+            candidates,
+            design,
+            f,
+            g_at_with,
+            everywhere=None if np.any(np.isfinite(grid[1])) else (grid[0][0], grid[0][-1]),
+        ),
     )
 
 
@@ -363,7 +461,12 @@ def _name(c: Candidate) -> str:
 
 
 def roll_slip_verdict(
-    candidates: list[Candidate], design: Any, frequency_hz: float, growth_with: float | None
+    candidates: list[Candidate],
+    design: Any,
+    frequency_hz: float,
+    growth_with: float | None,
+    *,
+    everywhere: tuple[float, float] | None = None,
 ) -> str:
     """The verdict where, without absorbers, the growth model is undefined at the measured
     frequency: the creep loop ``1 + (beta/V) j omega R_xx`` is unstable (self-excited roll-slip,
@@ -374,10 +477,15 @@ def roll_slip_verdict(
         (c for c in candidates if c.kind == "torsion"),
         key=lambda c: abs(np.log(frequency_hz / c.frequency_hz)),
     )
+    where = (
+        f"at every frequency from {everywhere[0]:.4g} to {everywhere[1]:.4g} Hz"
+        if everywhere
+        else f"at {frequency_hz:.4g} Hz"
+    )
     head = (
-        f"Roll-slip at {frequency_hz:.4g} Hz without absorbers at this speed: the creep loop is "
-        "unstable (the contact sticks and slips periodically, seed §4), so the linear growth "
-        "model does not hold there and does not rank the mechanisms"
+        f"Roll-slip {where} without absorbers at this speed: the creep loop is unstable (the "
+        "contact sticks and slips periodically, seed §4), so the linear growth model does not "
+        "hold there and does not rank the mechanisms"
     )
     if not torsion:
         return head + "; no torsion mode is near: attribution uncertain."
@@ -536,9 +644,10 @@ def run_diagnose(
     for d in diagnoses:
         if growth and d.growth is not None and not np.isfinite(d.growth):
             warnings.append(
-                f"{d.wavelength_m:.4g} m at {d.speed:g} m/s: roll-slip without absorbers at "
-                f"{d.frequency_hz:.4g} Hz (the creep loop is unstable): the linear growth model "
-                "does not hold there (dvatool corrugation --speeds maps where)"
+                f"{d.wavelength_m:.4g} m at {d.speed:g} m/s: roll-slip without absorbers "
+                + d.verdict.split(" without absorbers")[0].removeprefix("Roll-slip ")
+                + " (the creep loop is unstable): the linear growth model does not hold there "
+                "(dvatool corrugation --speeds maps where)"
             )
     if roughness is not None:
         from dataclasses import replace
