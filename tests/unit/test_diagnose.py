@@ -9,6 +9,7 @@ torsional absorber is said to address it.
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -287,4 +288,24 @@ def test_roll_slip_is_said_not_ranked_through():
     assert w["verdict"].endswith("a torsional absorber addresses this corrugation.")
     assert any(
         "roll-slip without absorbers at every frequency from 50.7" in x for x in d["warnings"]
+    )
+
+
+def test_candidates_sharing_a_growth_peak_are_said_uncertain():
+    """A flexible tram wheelset written by a new-user trial: at 239.4 Hz torsion 2 and bending 2
+    find the same growth peak (their bands overlap), at 93.3 Hz torsion 1, bending 1 and P2;
+    the verdict named the first in list order as if the growth had told them apart."""
+    config = str(Path(__file__).resolve().parents[1] / "data" / "trial_tram_track.toml")
+    r = CliRunner().invoke(
+        app, ["diagnose", config, "--wavelength", "0.03341,0.08574", "--format", "json"]
+    )
+    assert r.exit_code == 0, r.output
+    first, second = (w["verdict"] for w in json.loads(r.stdout)["wavelengths"])
+    assert first.startswith(
+        "Attribution uncertain: torsion mode 2 and the antisymmetric bending mode 2 share the "
+        "growth peak at 239.4 Hz"
+    )
+    assert second.startswith(
+        "Attribution uncertain: torsion mode 1 and the symmetric bending mode 1 and the P2 "
+        "resonance share the growth peak at 93.3 Hz"
     )

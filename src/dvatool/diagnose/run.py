@@ -417,6 +417,15 @@ def diagnose_one(
         fg, g0, g1 = grid
         g_at = float(np.interp(f, fg, g0))
         g_at_with = float(np.interp(f, fg, g1))
+    said = verdict(candidates, design, f) if grid is None or np.isfinite(g_at) else None
+    shared = sharing_the_peak(candidates)
+    if said is not None and len(shared) > 1:
+        names = " and ".join(_name(c) for c in shared)
+        said = (
+            f"Attribution uncertain: {names} share the growth peak at "
+            f"{shared[0].reference_frequency_hz:.4g} Hz (their bands overlap; the growth model "
+            "cannot tell them apart). First listed: " + said[0].lower() + said[1:]
+        )
     return Diagnosis(
         wavelength_m=wavelength,
         speed=speed,
@@ -424,8 +433,8 @@ def diagnose_one(
         candidates=candidates,
         growth=g_at,
         growth_with=g_at_with,
-        verdict=verdict(candidates, design, f)
-        if grid is None or np.isfinite(g_at)
+        verdict=said
+        if said is not None
         else roll_slip_verdict(
             candidates,
             design,
@@ -434,6 +443,22 @@ def diagnose_one(
             everywhere=None if np.any(np.isfinite(grid[1])) else (grid[0][0], grid[0][-1]),
         ),
     )
+
+
+def sharing_the_peak(candidates: list[Candidate]) -> list[Candidate]:
+    """The first candidate and every other in its band whose reference is the same growth peak
+    (within 1e-4: their bands overlap and both found the same maximum of Re G), when the first
+    is in the growth model; more than one, and the growth does not tell them apart."""
+    if not candidates or not candidates[0].in_growth_model or not candidates[0].in_band:
+        return candidates[:1]
+    top = candidates[0]
+    return [top] + [
+        c
+        for c in candidates[1:]
+        if c.in_band
+        and c.in_growth_model
+        and abs(np.log(c.reference_frequency_hz / top.reference_frequency_hz)) < 1e-4
+    ]
 
 
 def within_resolution(candidates: list[Candidate], resolution: float) -> list[Candidate]:
@@ -683,7 +708,7 @@ def run_diagnose(
                     + d.verdict[1:]
                 )
             tied = within_resolution(d.candidates, peak.resolution)
-            if len(tied) > 1:
+            if len(tied) > 1 and not said.startswith("Attribution uncertain"):
                 names = " or ".join(f"{_name(c)} ({100 * c.offset:+.1f} %)" for c in tied)
                 said = (
                     f"Attribution uncertain: within this peak's ±{100 * peak.resolution:.1f} % "
