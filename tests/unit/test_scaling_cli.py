@@ -286,3 +286,18 @@ def test_roughness_column_names_matched_as_the_reader_does(tmp_path):
     r = run("-e", "4", str(src))
     assert r.exit_code == 0, r.stderr
     assert r.stdout.splitlines()[2:] == ["0.0,4e-06", "0.008,8e-06"]
+
+
+def test_the_shipped_quarter_scale_curve_is_scale_of_metro_curve():
+    """configs/metro_curve_quarter_scale.toml is `dvatool scale configs/metro_curve.toml -e 1/4`
+    (its header and name apart): it lacked the bending keys, so diagnose found no bending mode
+    on it where the scaled file had them."""
+    r = run("-e", "1/4", str(CONFIGS / "metro_curve.toml"))
+    assert r.exit_code == 0, r.stderr
+    scaled = tomllib.loads(r.stdout)
+    shipped = tomllib.loads((CONFIGS / "metro_curve_quarter_scale.toml").read_text())
+    scaled.pop("name"), shipped.pop("name")
+    a, b = dict(numeric_leaves(scaled)), dict(numeric_leaves(shipped))
+    assert a.keys() == b.keys()
+    for key, value in a.items():
+        assert b[key] == pytest.approx(value, rel=1e-12), key
