@@ -309,3 +309,10 @@ def test_candidates_sharing_a_growth_peak_are_said_uncertain():
         "Attribution uncertain: torsion mode 1 and the symmetric bending mode 1 and the P2 "
         "resonance share the growth peak at 93.3 Hz"
     )
+
+
+def test_a_wavelength_in_mm_is_warned():
+    r = _diagnose("--wavelength", "167.6", "--speed", "10")
+    assert r.exit_code == 0, r.output
+    assert "--wavelength 167.6 m: rail corrugation is shorter than 3 m" in r.stderr
+    assert "is it in mm (x 1e-3)?" in r.stderr

@@ -35,6 +35,7 @@ if TYPE_CHECKING:
 BAND = 1.1  # a candidate's band: f_c / BAND ... BAND f_c
 LISTED = 2.5  # candidates within a factor LISTED of the measured frequency are listed
 GRID_PER_DECADE = 1000  # growth grid: f = 10^(k / 1000) Hz, the same points for every query
+WAVELENGTH_PLAUSIBLE_M = 3.0  # a longer --wavelength is likely a unit slip (mm) [m]
 ABSORBER_HELPS = 0.8  # growth peak with / without below which the absorber is said to help
 
 
@@ -541,13 +542,13 @@ def verdict(candidates: list[Candidate], design: Any, frequency_hz: float) -> st
             "indicated."
         )
     top = candidates[0]
-    where = f"{_name(top)} ({top.frequency_hz:.4g} Hz, {round(100 * top.offset):+d} % from its " + (
+    where = f"{_name(top)} ({top.frequency_hz:.4g} Hz, {100 * top.offset:+.1f} % from its " + (
         "growth peak)" if top.in_growth_model else "natural frequency)"
     )
     if top.whirl is not None and not top.in_growth_model:
         where = (
             f"{_name(top)} ({top.frequency_hz:.4g} Hz at rest; its {top.whirl} whirl at this "
-            f"speed, {top.whirl_frequency_hz:.4g} Hz, {round(100 * top.offset):+d} % from it)"
+            f"speed, {top.whirl_frequency_hz:.4g} Hz, {100 * top.offset:+.1f} % from it)"
         )
     if not top.in_band:
         return (
@@ -642,6 +643,13 @@ def run_diagnose(
     if design is None:
         design = run_design(config, file)
     warnings = list(design.warnings)
+    for wl in wavelengths:
+        if wl > WAVELENGTH_PLAUSIBLE_M:
+            warnings.append(
+                f"--wavelength {wl:g} m: rail corrugation is shorter than "
+                f"{WAVELENGTH_PLAUSIBLE_M:g} m (EN 15610 measures 3 mm to 1 m): is it in mm "
+                "(x 1e-3)?"
+            )
     growth = all(getattr(config, s) is not None for s in REQUIRED_SECTIONS)
     corrugation = build_corrugation(config, file, design=design) if growth else None
     if not growth:
