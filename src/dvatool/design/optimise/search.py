@@ -39,6 +39,8 @@ Method = Literal["h-infinity", "h2", "loss-factor"]
 REPORT_SCATTER_SAMPLES = 9  # host frequency scalings for the reported worst case
 TUNING_RANGE = 4.0  # k_a may move by this factor either way from equal peak (tuning x2)
 DAMPING_RANGE = 50.0  # c_a likewise
+FATOL = 1e-6  # Nelder-Mead tolerance on the objective (ln of peak ratios: 8.7e-6 dB)
+XATOL = 1e-4  # ... on the log-parameters (relative on k_a, c_a)
 
 
 @dataclass(frozen=True)
@@ -226,7 +228,7 @@ def minimise_search(
         simplex = np.vstack([z, z + np.diag(steps * scale)])
         simplex = np.clip(simplex, lows, highs)
         nm = nelder_mead(
-            simplex, lows, highs, xatol=xatol, fatol=1e-10, maxfev=500 * n, speculate=speculate
+            simplex, lows, highs, xatol=xatol, fatol=FATOL, maxfev=500 * n, speculate=speculate
         )
         points = next(nm)
         try:
@@ -328,14 +330,21 @@ def _start(
 
 
 def _one_by_one(
-    search: _Search, xatol: float
+    search: _Search, xatol: float, restarts: int = 1
 ) -> Generator[Request, np.ndarray, dict[int, SearchOutcome]]:
-    """Each absorber on its own target, in order, the others at their latest values."""
+    """Each absorber on its own target, in order, the others at their latest values; each
+    search restarted ``restarts`` times from its result."""
     s = search
     outcome: dict[int, SearchOutcome] = {}
     for i in s.chosen:
         out = yield from minimise_search(
-            s.problem, [s.free[i]], [s.targets[i]], s.z[i], xatol=xatol, speculate=s.speculate
+            s.problem,
+            [s.free[i]],
+            [s.targets[i]],
+            s.z[i],
+            xatol=xatol,
+            restarts=restarts,
+            speculate=s.speculate,
         )
         s.z[i] = out.z
         s.problem.params = apply_all(s.problem, [s.free[i]], out.z)
@@ -402,7 +411,7 @@ def optimise_absorbers(
     goals: Sequence[Goal | None],
     *,
     joint: bool = True,
-    xatol: float = 1e-6,
+    xatol: float = XATOL,
     springs: Sequence[Spring | None] | None = None,
     compare_unconstrained: bool = True,
 ) -> list[Absorber]:
@@ -463,7 +472,7 @@ def optimise_absorbers_search(
     goals: Sequence[Goal | None],
     *,
     joint: bool = True,
-    xatol: float = 1e-6,
+    xatol: float = XATOL,
     springs: Sequence[Spring | None] | None = None,
     compare_unconstrained: bool = True,
     speculate: bool = True,
@@ -482,8 +491,9 @@ def optimise_absorbers_search(
         return reference
     search = _start(model, reference, station, chosen, springs)
     search.speculate = speculate
-    outcome = yield from _one_by_one(search, xatol)
     joint = bool(joint and len(search.chosen) > 1)
+    # the joint polish restarts itself: the one-by-one pass before it is not restarted
+    outcome = yield from _one_by_one(search, xatol, restarts=0 if joint else 1)
     if joint:
         outcome = yield from _jointly(search, outcome, xatol)
     final = _found(search)
@@ -633,7 +643,7 @@ def optimise_absorber(
     goal: Goal,
     *,
     others: Sequence[Absorber] = (),
-    xatol: float = 1e-6,
+    xatol: float = XATOL,
 ) -> Absorber:
     """Optimise one absorber (its equal-peak design) for ``goal``, ``others`` installed and
     kept fixed. See :func:`optimise_absorbers` for its ``optimisation`` record."""
