@@ -46,6 +46,7 @@ if TYPE_CHECKING:
     from dvatool.config import Config
 
 EXHAUSTIVE_LIMIT = 256  # combinations searched exhaustively; beyond, coordinate-wise
+RATIO_ROUNDING = 1e-12  # relative: an inertia ratio this close to the configured one is it
 SPECULATE = True  # the lock-step searches ask for one Nelder-Mead point at a time
 
 RuleKind = Literal["designed", "given", "ratio"]
@@ -151,7 +152,14 @@ def candidate_config(config: Config, moves: dict[int, tuple[str, float, float]])
         if spec.method == "given" and spec.inertia is not None:
             update["inertia"] = inertia
         else:
-            update["inertia_ratio"] = inertia / m_eff
+            ratio = inertia / m_eff
+            # J / m rounds the configured ratio back to within an ulp or two: it is the
+            # configured absorber (one design, not two that differ in the 16th digit)
+            if spec.inertia_ratio is not None and abs(ratio - spec.inertia_ratio) <= (
+                RATIO_ROUNDING * abs(spec.inertia_ratio)
+            ):
+                ratio = spec.inertia_ratio
+            update["inertia_ratio"] = ratio
         specs[i] = spec.model_copy(update=update)
     return config.model_copy(update={"absorbers": specs})
 

@@ -18,13 +18,7 @@ import numpy as np
 
 from dvatool.design.absorber import Absorber, MaterialComparison, worst_attenuation
 from dvatool.design.optimise.problem import OptimisationProblem, grid_damping
-from dvatool.design.optimise.search import (
-    XATOL,
-    FreeParameters,
-    Goal,
-    minimise,
-    optimise_absorbers,
-)
+from dvatool.design.optimise.search import FreeParameters, Goal, minimise, optimise_absorbers
 from dvatool.materials.spring import DampingModel, MaterialSpring, loss_factor_spring
 from dvatool.model.receptance import Spring
 from dvatool.model.wheelset import TWO_PI, TorsionModel
@@ -37,7 +31,7 @@ def material_comparison(
     station: str | Sequence[str],
     *,
     springs: Sequence[Spring | None] | None = None,
-    xatol: float = XATOL,
+    xatol: float = 1e-6,
     min_damping: float | None = None,
 ) -> MaterialComparison:
     """A material-constrained absorber against the unconstrained H-infinity optimum.
@@ -102,7 +96,7 @@ def material_design(
     others: Sequence[Absorber] = (),
     springs: Sequence[Spring | None] | None = None,
     frequency_scatter: float = 0.0,
-    xatol: float = XATOL,
+    xatol: float = 1e-6,
     compare_unconstrained: bool = True,
 ) -> Absorber:
     """Material-constrained optimum: the best tuning of one absorber whose spring is

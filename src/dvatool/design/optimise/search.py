@@ -39,8 +39,11 @@ Method = Literal["h-infinity", "h2", "loss-factor"]
 REPORT_SCATTER_SAMPLES = 9  # host frequency scalings for the reported worst case
 TUNING_RANGE = 4.0  # k_a may move by this factor either way from equal peak (tuning x2)
 DAMPING_RANGE = 50.0  # c_a likewise
-FATOL = 1e-6  # Nelder-Mead tolerance on the objective (ln of peak ratios: 8.7e-6 dB)
-XATOL = 1e-4  # ... on the log-parameters (relative on k_a, c_a)
+XATOL = 1e-5  # Nelder-Mead tolerance on the log-parameters (relative on k_a, c_a) [-]
+# ... and on the objective (ln of measure ratios): fatol = FATOL_PER_XATOL2 xatol^2, the value
+# error of a smooth minimum being quadratic in the parameters' (1e-10 for xatol 1e-6, 1e-8 -
+# 8.7e-8 dB - for XATOL)
+FATOL_PER_XATOL2 = 100.0
 
 
 @dataclass(frozen=True)
@@ -228,7 +231,13 @@ def minimise_search(
         simplex = np.vstack([z, z + np.diag(steps * scale)])
         simplex = np.clip(simplex, lows, highs)
         nm = nelder_mead(
-            simplex, lows, highs, xatol=xatol, fatol=FATOL, maxfev=500 * n, speculate=speculate
+            simplex,
+            lows,
+            highs,
+            xatol=xatol,
+            fatol=FATOL_PER_XATOL2 * xatol**2,
+            maxfev=500 * n,
+            speculate=speculate,
         )
         points = next(nm)
         try:
