@@ -14,7 +14,7 @@ from typing import Any, Literal
 import numpy as np
 
 from dvatool.model.peaks import BandPeaks, band_edges, band_peaks, smallest_damping_ratio
-from dvatool.model.receptance import Spring, rolling_receptance
+from dvatool.model.receptance import Spring, rolling_receptance, rolling_receptance_function
 from dvatool.model.wheelset import TWO_PI, TorsionModel
 
 
@@ -325,7 +325,7 @@ def mode_attenuation(
         None
         if springs is not None and any(s is not None for s in springs)
         else (host, _parameters(absorbers)),
-        lambda w: np.abs(rolling_receptance_with(model, w, station, absorbers, springs=springs)),
+        _magnitude(model, station, absorbers, springs),
         lo,
         hi,
         zmin,
@@ -333,7 +333,7 @@ def mode_attenuation(
     if model.damping_ratios[k] > 0.0:
         without = _memo_peaks(
             (host, ()),
-            lambda w: np.abs(rolling_receptance_with(model, w, station, ())),
+            _magnitude(model, station, (), None),
             lo,
             hi,
             zmin,
@@ -358,6 +358,29 @@ def mode_attenuation(
         peak_without_at_edge=without.resonance_at_edge,
         peak_with_at_edge=with_abs.resonance_at_edge,
     )
+
+
+def _magnitude(
+    model: TorsionModel,
+    station: str,
+    absorbers: Sequence[Absorber],
+    springs: Sequence[Spring | None] | None,
+) -> Any:
+    """``omega [rad/s] -> |R| [m/N]`` of :func:`rolling_receptance_with`, prepared once for
+    the peak finder's many calls on its first (the same arithmetic)."""
+    prepared: list[Any] = []
+
+    def magnitude(w: np.ndarray) -> np.ndarray:
+        if not prepared:
+            d, ja, ka, ca, eta = absorber_arrays(model, absorbers)
+            prepared.append(
+                rolling_receptance_function(
+                    model, model.station_index(station), d, ja, ka, ca, eta, springs=springs
+                )
+            )
+        return np.abs(prepared[0](w))
+
+    return magnitude
 
 
 _PEAKS: dict[tuple, BandPeaks] = {}

@@ -283,16 +283,45 @@ def _rolling_single(
     damping_ratio,
     springs,
 ) -> np.ndarray:
-    """:func:`rolling_receptance` for one design, the same equations arranged for speed.
+    """:func:`rolling_receptance` for one design (:func:`rolling_receptance_function`). [m/N]"""
+    return rolling_receptance_function(
+        model,
+        station,
+        d,
+        inertia,
+        stiffness,
+        damping,
+        loss_factor,
+        natural_omega=natural_omega,
+        damping_ratio=damping_ratio,
+        springs=springs,
+    )(omega)
+
+
+def rolling_receptance_function(
+    model: TorsionModel,
+    station: int,
+    absorber_stations: Sequence[int] = (),
+    inertia: np.ndarray | None = None,
+    stiffness: np.ndarray | None = None,
+    damping: np.ndarray | None = None,
+    loss_factor: np.ndarray | float = 0.0,
+    *,
+    natural_omega: np.ndarray | None = None,
+    damping_ratio: np.ndarray | None = None,
+    springs: Sequence[Spring | None] | None = None,
+) -> Callable[[np.ndarray], np.ndarray]:
+    """:func:`rolling_receptance` of one design as a function ``omega [rad/s] -> R [m/N]``,
+    what does not depend on the frequency prepared once (a peak finder calls it many times).
 
     The modal sum for every needed station pair at once as two real matrix products,
     ``Re q @ W`` and ``Im q @ W`` with ``W[k, (x, y)] = phi_k(x) phi_k(y)`` and
     ``q_k = conj(D_k) / |D_k|^2``, ``D_k = mu_k (omega_k^2 - omega^2) + 2 j zeta_k omega_k
     mu_k omega``; then the Woodbury form ``R = r^2 (h_rr - u^T S^-1 u)``, ``S = diag(1/Z_a) +
     H_DD``, ``u = H_Dr`` (physics.md §2) in closed form for one or two absorbers (a solve per
-    frequency for more). Same result as the batched path to round-off. [m/N]
+    frequency for more). Same result as the batched path to round-off.
     """
-    w = np.asarray(omega, dtype=float)
+    d = list(absorber_stations)
     wk = np.asarray(model.omega if natural_omega is None else natural_omega, dtype=float)
     zk = np.asarray(model.damping_ratios if damping_ratio is None else damping_ratio, dtype=float)
     mu = np.asarray(model.modal_inertias, dtype=float)
@@ -303,37 +332,49 @@ def _rolling_single(
     phi = model.shapes[unique, :]  # (U, n_modes)
     pairs = [(i, j) for i in range(len(unique)) for j in range(i, len(unique))]
     weights = np.stack([phi[i] * phi[j] for i, j in pairs], axis=1)  # (n_modes, P)
-    re = mu * wk**2 - np.multiply.outer(w * w, mu)  # (n_freq, n_modes)
-    im = np.multiply.outer(w, 2.0 * mu * zk * wk)
-    scale = 1.0 / (re * re + im * im)
-    h_re = (re * scale) @ weights
-    h_im = (im * scale) @ weights
-    h = h_re - 1j * h_im  # (n_freq, P)
-
-    def entry(a: int, b: int) -> np.ndarray:
-        i, j = sorted((where[a], where[b]))
-        return h[:, pairs.index((i, j))]
-
+    stiff = mu * wk**2
+    loss = 2.0 * mu * zk * wk
     r2 = model.rolling_radius**2
-    if n_abs == 0:
-        return r2 * entry(0, 0)
-    comp = absorber_compliance(w, inertia, stiffness, damping, loss_factor, springs=springs)
-    if n_abs == 1:
-        u = entry(1, 0)
-        return r2 * (entry(0, 0) - u * u / (comp[:, 0] + entry(1, 1)))
-    if n_abs == 2:
-        u1, u2 = entry(1, 0), entry(2, 0)
-        s11, s22, s12 = comp[:, 0] + entry(1, 1), comp[:, 1] + entry(2, 2), entry(1, 2)
-        det = s11 * s22 - s12 * s12
-        return r2 * (entry(0, 0) - (u1 * u1 * s22 - 2.0 * u1 * u2 * s12 + u2 * u2 * s11) / det)
-    s_mat = np.empty((w.size, n_abs, n_abs), dtype=complex)
-    u = np.empty((w.size, n_abs, 1), dtype=complex)
-    for a in range(n_abs):
-        u[:, a, 0] = entry(1 + a, 0)
-        for b in range(n_abs):
-            s_mat[:, a, b] = entry(1 + a, 1 + b) + (comp[:, a] if a == b else 0.0)
-    y = np.linalg.solve(s_mat, u)
-    return r2 * (entry(0, 0) - np.sum(u[:, :, 0] * y[:, :, 0], axis=1))
+
+    def column(a: int, b: int) -> int:
+        i, j = sorted((where[a], where[b]))
+        return pairs.index((i, j))
+
+    cols = {(a, b): column(a, b) for a in range(n_abs + 1) for b in range(n_abs + 1)}
+
+    def receptance(omega: np.ndarray) -> np.ndarray:
+        w = np.asarray(omega, dtype=float)
+        re = stiff - np.multiply.outer(w * w, mu)  # (n_freq, n_modes)
+        im = np.multiply.outer(w, loss)
+        scale = 1.0 / (re * re + im * im)
+        h_re = (re * scale) @ weights
+        h_im = (im * scale) @ weights
+        h = h_re - 1j * h_im  # (n_freq, P)
+
+        def entry(a: int, b: int) -> np.ndarray:
+            return h[:, cols[(a, b)]]
+
+        if n_abs == 0:
+            return r2 * entry(0, 0)
+        comp = absorber_compliance(w, inertia, stiffness, damping, loss_factor, springs=springs)
+        if n_abs == 1:
+            u = entry(1, 0)
+            return r2 * (entry(0, 0) - u * u / (comp[:, 0] + entry(1, 1)))
+        if n_abs == 2:
+            u1, u2 = entry(1, 0), entry(2, 0)
+            s11, s22, s12 = comp[:, 0] + entry(1, 1), comp[:, 1] + entry(2, 2), entry(1, 2)
+            det = s11 * s22 - s12 * s12
+            return r2 * (entry(0, 0) - (u1 * u1 * s22 - 2.0 * u1 * u2 * s12 + u2 * u2 * s11) / det)
+        s_mat = np.empty((w.size, n_abs, n_abs), dtype=complex)
+        u = np.empty((w.size, n_abs, 1), dtype=complex)
+        for a in range(n_abs):
+            u[:, a, 0] = entry(1 + a, 0)
+            for b in range(n_abs):
+                s_mat[:, a, b] = entry(1 + a, 1 + b) + (comp[:, a] if a == b else 0.0)
+        y = np.linalg.solve(s_mat, u)
+        return r2 * (entry(0, 0) - np.sum(u[:, :, 0] * y[:, :, 0], axis=1))
+
+    return receptance
 
 
 def assembled_receptance(
