@@ -46,7 +46,7 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize("speculate", [True, False])
+@pytest.mark.parametrize("speculate", [True, False, (0,), (0, 3), (0, 2, 3), (3, 0, 1)])
 @pytest.mark.parametrize(("f", "simplex", "xatol", "fatol", "maxfev"), CASES)
 def test_same_as_scipy(f, simplex, xatol, fatol, maxfev, speculate):
     lower, upper = np.array([-2.0, -2.0]), np.array([2.0, 2.0])

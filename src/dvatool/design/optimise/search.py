@@ -206,7 +206,7 @@ def minimise_search(
     xatol: float,
     restarts: int = 1,
     first_step: float = 1.0,
-    speculate: bool = True,
+    speculate: bool | Sequence[int] = True,
 ) -> Generator[Request, np.ndarray, SearchOutcome]:
     """:func:`minimise` as a generator of :class:`Request` s (for :func:`drive` or
     :func:`~dvatool.design.optimise.simplex.drive_many`); the search is
@@ -288,7 +288,7 @@ class _Search:
     targets: dict[int, Target]
     z: dict[int, np.ndarray]
     zmin: float  # damping ratio spacing the peak grids [-]
-    speculate: bool = True  # Nelder-Mead asks for its candidates together
+    speculate: bool | Sequence[int] = True  # Nelder-Mead's candidates asked for together
 
     @property
     def chosen(self) -> list[int]:
@@ -339,10 +339,9 @@ def _start(
 
 
 def _one_by_one(
-    search: _Search, xatol: float, restarts: int = 1
+    search: _Search, xatol: float
 ) -> Generator[Request, np.ndarray, dict[int, SearchOutcome]]:
-    """Each absorber on its own target, in order, the others at their latest values; each
-    search restarted ``restarts`` times from its result."""
+    """Each absorber on its own target, in order, the others at their latest values."""
     s = search
     outcome: dict[int, SearchOutcome] = {}
     for i in s.chosen:
@@ -352,7 +351,6 @@ def _one_by_one(
             [s.targets[i]],
             s.z[i],
             xatol=xatol,
-            restarts=restarts,
             speculate=s.speculate,
         )
         s.z[i] = out.z
@@ -484,7 +482,7 @@ def optimise_absorbers_search(
     xatol: float = XATOL,
     springs: Sequence[Spring | None] | None = None,
     compare_unconstrained: bool = True,
-    speculate: bool = True,
+    speculate: bool | Sequence[int] = True,
 ) -> Generator[Request, np.ndarray, list[Absorber]]:
     """:func:`optimise_absorbers` as a generator of :class:`Request` s (for
     :func:`~dvatool.design.optimise.simplex.drive_many`: several optimisations in lock-step,
@@ -501,8 +499,7 @@ def optimise_absorbers_search(
     search = _start(model, reference, station, chosen, springs)
     search.speculate = speculate
     joint = bool(joint and len(search.chosen) > 1)
-    # the joint polish restarts itself: the one-by-one pass before it is not restarted
-    outcome = yield from _one_by_one(search, xatol, restarts=0 if joint else 1)
+    outcome = yield from _one_by_one(search, xatol)
     if joint:
         outcome = yield from _jointly(search, outcome, xatol)
     final = _found(search)

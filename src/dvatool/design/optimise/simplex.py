@@ -26,6 +26,7 @@ SUCCESS = "Optimization terminated successfully."
 # contraction (psi = 1/2), scipy's coefficients: (1 + rho), -rho; (1 + rho chi), -rho chi; ...
 _COEF = np.array([[2.0, -1.0], [3.0, -2.0], [1.5, -0.5], [0.5, 0.5]])
 MAXFEV = "Maximum number of function evaluations has been exceeded."
+SPECULATE_ALL = (0, 1, 2, 3)
 
 
 @dataclass(frozen=True)
@@ -56,12 +57,15 @@ def nelder_mead(
     xatol: float,
     fatol: float,
     maxfev: int,
-    speculate: bool = True,
+    speculate: bool | Sequence[int] = True,
 ) -> Search:
     """Bounded Nelder-Mead from ``simplex`` (n + 1, n), a generator (module docstring);
     ``speculate`` False: each iteration asks for one point at a time, as the sequential
     method evaluates them (for searches run many at once, where the points cost more than
-    the calls)."""
+    the calls); a sequence: the candidates (0 reflection, 1 expansion, 2 outside, 3 inside
+    contraction) asked for together at the start of each iteration, any other the iteration
+    needs then alone."""
+    ahead = list(SPECULATE_ALL if speculate is True else () if speculate is False else speculate)
     sim = np.asarray(simplex, dtype=float).copy()
     n = sim.shape[1]
     sim = np.where(sim > upper, 2 * upper - sim, sim)
@@ -78,6 +82,12 @@ def nelder_mead(
             calls += 1
             out.append(float(v))
         return out
+
+    def value(
+        i: int, cand: np.ndarray, known: dict[int, float]
+    ) -> Generator[np.ndarray, np.ndarray, list[float]]:
+        """Candidate i's value, counted; asked for alone when not evaluated ahead."""
+        return take([known[i]] if i in known else (yield cand[i : i + 1]), 1)
 
     fsim = np.full(n + 1, np.inf)
     values = yield sim.copy()
@@ -101,34 +111,29 @@ def nelder_mead(
             worst = sim[-1]
             # reflection, expansion, outside and inside contraction, each clipped to the bounds
             # np.minimum(np.maximum(x, lower), upper) is np.clip(x, lower, upper)
-            cand = np.minimum(
-                np.maximum(
-                    _COEF[:, :1] * xbar + _COEF[:, 1:] * worst if speculate else 2 * xbar - worst,
-                    lower,
-                ),
-                upper,
-            )
-            known = (yield cand) if speculate else None
-            xr = cand[0] if speculate else cand
-            (fxr,) = take(known[:1] if speculate else (yield xr[None]), 1)
+            cand = np.minimum(np.maximum(_COEF[:, :1] * xbar + _COEF[:, 1:] * worst, lower), upper)
+            known = dict(zip(ahead, (yield cand[ahead]), strict=True)) if ahead else {}
+
+            xr = cand[0]
+            (fxr,) = yield from value(0, cand, known)
             doshrink = False
             if fxr < fsim[0]:
-                xe = cand[1] if speculate else np.clip(3 * xbar - 2 * worst, lower, upper)
-                (fxe,) = take(known[1:2] if speculate else (yield xe[None]), 1)
+                xe = cand[1]
+                (fxe,) = yield from value(1, cand, known)
                 sim[-1], fsim[-1] = (xe, fxe) if fxe < fxr else (xr, fxr)
             elif fxr < fsim[-2]:
                 sim[-1], fsim[-1] = xr, fxr
             else:
                 if fxr < fsim[-1]:
-                    xc = cand[2] if speculate else np.clip(1.5 * xbar - 0.5 * worst, lower, upper)
-                    (fxc,) = take(known[2:3] if speculate else (yield xc[None]), 1)
+                    xc = cand[2]
+                    (fxc,) = yield from value(2, cand, known)
                     if fxc <= fxr:
                         sim[-1], fsim[-1] = xc, fxc
                     else:
                         doshrink = True
                 else:
-                    xcc = cand[3] if speculate else np.clip(0.5 * xbar + 0.5 * worst, lower, upper)
-                    (fxcc,) = take(known[3:4] if speculate else (yield xcc[None]), 1)
+                    xcc = cand[3]
+                    (fxcc,) = yield from value(3, cand, known)
                     if fxcc < fsim[-1]:
                         sim[-1], fsim[-1] = xcc, fxcc
                     else:
