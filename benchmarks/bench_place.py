@@ -1,6 +1,6 @@
 """Benchmark: ``dvatool place`` and ``dvatool design`` on the optimised bench, in one run.
 
-Ours: ``dvatool place configs/ltn_inrets_bench_optimised.toml -f json`` (8 distinct H-infinity
+Ours: ``dvatool place configs/ltn_inrets_bench_optimised.toml -f json`` (6 distinct H-infinity
 designs: the candidate stations and every combination, their Nelder-Mead searches run in
 lock-step, each round's candidates of every search evaluated together). Baselines, in the same
 run: ``dvatool design`` of the same config (one design; the target is place <= 1.5 x design),
