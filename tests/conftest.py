@@ -61,6 +61,7 @@ SLOW = (
     "tests/unit/test_io_outputs.py::test_batch_writes_what_the_commands_write",
     "tests/unit/test_bad_input_out.py::test_out_through_a_file",
     "tests/identities/test_placement_batched.py::",
+    "tests/identities/test_design_optimise_tolerance.py::test_generated_wheelsets",
     "tests/validation/test_identify_synthetic.py::test_reported_uncertainty_matches_the_scatter",
     "tests/unit/test_report_batch.py::",
     "tests/unit/test_report_cli.py::test_provenance_and_byte_identical",

@@ -47,7 +47,10 @@ if TYPE_CHECKING:
 
 EXHAUSTIVE_LIMIT = 256  # combinations searched exhaustively; beyond, coordinate-wise
 RATIO_ROUNDING = 1e-12  # relative: an inertia ratio this close to the configured one is it
-SPECULATE = True  # the lock-step searches ask for one Nelder-Mead point at a time
+# the Nelder-Mead candidates each lock-step search asks for ahead: reflection and inside
+# contraction (the others, when needed, alone): in a round of 6 designs the points cost more
+# than the calls (in process: 3-18 % less CPU than all four); the searches are unchanged
+SPECULATE = (0, 3)
 
 RuleKind = Literal["designed", "given", "ratio"]
 
