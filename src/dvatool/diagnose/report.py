@@ -21,7 +21,8 @@ CANDIDATE_COLUMNS = [
     Column("growth_band_max", "band max [1/passage]", ".3e"),
     Column("growth_peak_with", "band max with [1/passage]", ".3e"),
     Column("receptance_change_db", "R_xx peak change [dB]", ".1f"),
-    Column("whirl_text", "whirl at V, backward / forward [Hz]", "s"),
+    Column("whirl_backward_hz", "backward whirl at V [Hz]", ".5g"),
+    Column("whirl_forward_hz", "forward whirl at V [Hz]", ".5g"),
 ]
 
 
@@ -200,11 +201,6 @@ class DiagnoseReport:
             for i, c in enumerate(d.candidates):
                 rec = candidate_record(i + 1, c)
                 rec["mode"] = "-" if c.mode is None else str(c.mode)
-                rec["whirl_text"] = (
-                    "-"
-                    if c.whirl is None
-                    else f"{c.whirl_backward_hz:.5g} / {c.whirl_forward_hz:.5g}"
-                )
                 rows.append(rec)
             notes = ([f"{d.remark}."] if d.remark else []) + [f"→ {d.verdict}"]
             if d.growth is not None:
