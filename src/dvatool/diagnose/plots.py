@@ -179,6 +179,8 @@ def plot_roughness(result: DiagnoseResult) -> Any:
             5,
         )
     for a in axes:
+        y0, y1 = a.get_ylim()
+        a.set_ylim(y0, y1 + 0.1 * (y1 - y0))  # headroom for the peaks' numbers
         a.set_xscale("log")
         a.set_xlim(hi, lo)
         a.set_xlabel("wavelength [m]")
