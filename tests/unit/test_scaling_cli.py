@@ -301,3 +301,15 @@ def test_the_shipped_quarter_scale_curve_is_scale_of_metro_curve():
     assert a.keys() == b.keys()
     for key, value in a.items():
         assert b[key] == pytest.approx(value, rel=1e-12), key
+
+
+def test_a_semicolon_roughness_file_is_said_so(tmp_path):
+    src = tmp_path / "r.csv"
+    src.write_text("# comment\ndistance_m;roughness_m\n0,0;1e-6\n")
+    r = run("-e", "4", str(src))
+    assert r.exit_code == 2
+    assert r.stderr.strip().splitlines() == [
+        f"error: {src}: the file is ';'-delimited with decimal commas (line 3: '0,0;1e-6'): "
+        "dvatool reads comma-separated values with a decimal point; export it so, or replace "
+        "the decimal commas by points, then the semicolons by commas"
+    ]

@@ -244,11 +244,21 @@ def scale_csv_text(text: str, factor: float, *, file: str = "<csv>", source: str
     of text are copied; a numeric column without a rule is an error. Column names are matched
     as the readers match them (case and surrounding blanks ignored).
     """
+    from dvatool.io.csvtext import delimiter_problem
+
     e = check_factor(factor)
     lines = [line for line in text.splitlines() if line.strip() and not line.startswith("#")]
     rows = list(csv.reader(lines))
     if not rows:
         raise ConfigError(file, [Problem("", "no header row")])
+    numbered = [
+        (n, line)
+        for n, line in enumerate(text.splitlines(), start=1)
+        if line.strip() and not line.startswith("#")
+    ]
+    delimiter = delimiter_problem(lines[0], numbered[1] if len(numbered) > 1 else None)
+    if delimiter:
+        raise ConfigError(file, [Problem("", delimiter)])
     header, body = rows[0], rows[1:]
     table = TABLE.scope("csv")
     rules = [table.lookup((name.strip().lower(),)) for name in header]
