@@ -7,8 +7,6 @@ the same order. Every problem is one line naming the file, the key path and what
 (:mod:`dvatool.io.problems`); all problems of a file are collected before anything is computed.
 """
 
-from __future__ import annotations
-
 from pathlib import Path
 from typing import Any
 

@@ -13,8 +13,6 @@ analysis that computes it did not run) gives a verdict ``not_evaluated``: it is 
 counted as passed, and does not by itself fail the run (``dvatool batch --strict`` makes it fail).
 """
 
-from __future__ import annotations
-
 import math
 import re
 from collections.abc import Mapping
@@ -140,7 +138,7 @@ class CriteriaSpec(Section):
         return self.registered.get(key)
 
 
-def criteria_problems(config: Config) -> list[Problem]:
+def criteria_problems(config: "Config") -> list[Problem]:
     """Rules of ``[criteria]``: a per-mode limit must name a mode that an absorber targets."""
     if config.criteria is None:
         return []

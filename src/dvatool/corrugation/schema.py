@@ -5,8 +5,6 @@ physics.md §4, §4a). They have no load-time rules: ``dvatool corrugation`` che
 given and consistent before it computes (:func:`dvatool.corrugation.run.corrugation_problems`).
 """
 
-from __future__ import annotations
-
 from typing import Annotated, Literal
 
 from dvatool.io.fields import DampingRatio, NonNegative, Number, Positive, Section, Text

@@ -5,8 +5,6 @@ optimising method, or ``given`` values to evaluate an existing one); docs/input-
 ("Absorbers", "Absorber optimisation") documents every key.
 """
 
-from __future__ import annotations
-
 from typing import TYPE_CHECKING, Annotated, Literal
 
 from dvatool.io.fields import Boolean, NonNegative, Positive, PositiveInt, Section, Text
@@ -86,7 +84,7 @@ class AbsorberSpec(Section):
 # --------------------------------------------------------------------------------------------
 
 
-def absorber_problems(config: Config, stations: list[str]) -> list[Problem]:
+def absorber_problems(config: "Config", stations: list[str]) -> list[Problem]:
     """Rules of every absorber: a known station, a unique name, the keys its method needs."""
     out: list[Problem] = []
     names: dict[str, int] = {}
@@ -201,6 +199,6 @@ def absorber_name(spec: AbsorberSpec, index: int) -> str:
     return spec.name or f"A{index + 1}"
 
 
-def absorber_names(config: Config) -> list[str]:
+def absorber_names(config: "Config") -> list[str]:
     """The name of every ``[[absorbers]]`` entry (:func:`absorber_name`)."""
     return [absorber_name(a, i) for i, a in enumerate(config.absorbers)]

@@ -8,8 +8,6 @@ model's contact (``kind = "roughness"``) or the ``[rig]`` shaker through the lin
 model (``kind = "rig"``). docs/input-format.md documents every key.
 """
 
-from __future__ import annotations
-
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from pydantic import BeforeValidator
@@ -124,7 +122,7 @@ def ambient_temperatures(spec: ServiceSpec) -> list[float]:
     return [float(x) for x in (t if isinstance(t, list) else [t])]
 
 
-def _load_problems(config: Config, spec: ServiceLoadSpec, where: str, stations: list[str]):
+def _load_problems(config: "Config", spec: ServiceLoadSpec, where: str, stations: list[str]):
     out: list[Problem] = []
     foreign = {
         "torque": ("speed", "spectrum", "table", "force"),
@@ -199,7 +197,7 @@ def _load_problems(config: Config, spec: ServiceLoadSpec, where: str, stations: 
     return out
 
 
-def service_problems(config: Config, stations: list[str]) -> list[Problem]:
+def service_problems(config: "Config", stations: list[str]) -> list[Problem]:
     """Cross-key rules of ``[service]``: stations, ranges, spectra, shares, the sections a
     load kind needs, and at least one ring to check."""
     spec: ServiceSpec | None = getattr(config, "service", None)

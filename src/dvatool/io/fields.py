@@ -13,8 +13,6 @@ Key patterns: ``a.b`` nested tables, ``a[]`` every element of an array (of table
 numbers), ``a.*`` every value of a table with free keys (``shape = { wheel_left = 1.0 }``).
 """
 
-from __future__ import annotations
-
 import enum
 import math
 import types

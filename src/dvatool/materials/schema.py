@@ -6,8 +6,6 @@ shift (WLF or Arrhenius); docs/materials.md documents every key. The same tables
 input file's ``[materials]`` and in a materials file (:func:`load_materials_file`).
 """
 
-from __future__ import annotations
-
 from pathlib import Path
 from typing import Annotated, Literal
 

@@ -5,8 +5,6 @@ station where it was measured and excited, the quantity it holds and the ``[[abs
 fitted during the test (docs/measurements.md).
 """
 
-from __future__ import annotations
-
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
@@ -30,7 +28,7 @@ class MeasurementSpec(Section):
     excitation: Text | None = None
 
 
-def measurement_stations(config: Config) -> list[str]:
+def measurement_stations(config: "Config") -> list[str]:
     """Stations named by the measurements and absorbers, in order of first appearance (the
     stations of a config that describes no wheelset, for ``dvatool identify``)."""
     names: list[str] = []
@@ -43,7 +41,7 @@ def measurement_stations(config: Config) -> list[str]:
 
 
 def measurement_problems(
-    config: Config, stations: list[str], absorbers: Sequence[str]
+    config: "Config", stations: list[str], absorbers: Sequence[str]
 ) -> list[Problem]:
     """Unique names, known stations, known and distinct absorbers, one file suffix we read."""
     out: list[Problem] = []

@@ -5,8 +5,6 @@ modal inertia and shape at every station) or by a shaft line (``[[wheelset.stati
 by ``[[wheelset.shafts]]``, solved by finite elements); docs/input-format.md documents every key.
 """
 
-from __future__ import annotations
-
 from typing import TYPE_CHECKING, Annotated, Any
 
 from pydantic import BeforeValidator, WithJsonSchema
@@ -214,7 +212,7 @@ class WheelsetSpec(Section):
 # --------------------------------------------------------------------------------------------
 
 
-def config_stations(config: Config) -> list[str]:
+def config_stations(config: "Config") -> list[str]:
     """Station names in file order (shaft line) or in order of first appearance (modes)."""
     ws = config.wheelset
     if ws.stations is not None:

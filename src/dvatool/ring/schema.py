@@ -5,8 +5,6 @@ space it may take and the temperatures it must work at (docs/ring.md). Its rules
 geometry and temperatures here and, once the material library is known, the materials.
 """
 
-from __future__ import annotations
-
 from typing import TYPE_CHECKING, Annotated, Literal
 
 from dvatool.design.schema import AbsorberSpec as DesignAbsorberSpec
@@ -107,7 +105,7 @@ class AbsorberSpec(DesignAbsorberSpec):
     ring: RingSpec | None = None  # viscoelastic ring realising the absorber (dvatool ring)
 
 
-def ring_problems(config: Config) -> list[Problem]:
+def ring_problems(config: "Config") -> list[Problem]:
     """Rules of every absorber's ring: a designed absorber, a layer that fits, real temperatures."""
     out: list[Problem] = []
     for i, a in enumerate(config.absorbers):
@@ -202,7 +200,7 @@ def below_pole(ring: RingSpec, pole: float | None) -> bool:
 
 
 def ring_material_problems(
-    config: Config, kinds: dict[str, str], poles: dict[str, float | None] | None = None
+    config: "Config", kinds: dict[str, str], poles: dict[str, float | None] | None = None
 ) -> list[Problem]:
     """Ring materials that the library lacks (with a "did you mean"), of the wrong kind, or
     asked for at or below their WLF pole.
@@ -280,6 +278,6 @@ def ring_material_problems(
     return out
 
 
-def has_rings(config: Config) -> bool:
+def has_rings(config: "Config") -> bool:
     """The config realises an absorber as a viscoelastic ring (``[absorbers.ring]``)."""
     return any(getattr(a, "ring", None) is not None for a in config.absorbers)

@@ -5,8 +5,6 @@ or uniform distribution of its factor (docs/sensitivity.md); the temperature by 
 uniform range.
 """
 
-from __future__ import annotations
-
 from typing import TYPE_CHECKING, Annotated, Any
 
 from pydantic import BeforeValidator
@@ -98,7 +96,7 @@ class SensitivitySpec(Section):
 NORMAL_LIMIT = 0.25  # relative normal scatter; factors are truncated at +-4 sigma (> 0)
 
 
-def sensitivity_problems(config: Config) -> list[Problem]:
+def sensitivity_problems(config: "Config") -> list[Problem]:
     """Rules of the scatter distributions: exactly one kind each, factors that stay positive."""
     if config.sensitivity is None:
         return []
@@ -148,7 +146,7 @@ def sensitivity_problems(config: Config) -> list[Problem]:
     return out
 
 
-def has_scatter(config: Config) -> bool:
+def has_scatter(config: "Config") -> bool:
     """The config gives a Monte Carlo scatter (``[sensitivity.scatter]`` with a parameter)."""
     spec = config.sensitivity
     return spec is not None and any(

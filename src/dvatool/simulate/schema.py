@@ -5,8 +5,6 @@ recorded series) and the solver's step and output rate (docs/input-format.md "Ro
 simulation").
 """
 
-from __future__ import annotations
-
 from typing import TYPE_CHECKING, Annotated, Literal
 
 from dvatool.io.fields import Boolean, Fraction, NonNegative, Number, Positive, Section, Text
@@ -226,7 +224,7 @@ class RigSpec(Section):
     bending: RigBendingSpec | None = None  # the wheelset's bending modes at the contacts
 
 
-def rig_problems(config: Config, stations: list[str]) -> list[Problem]:
+def rig_problems(config: "Config", stations: list[str]) -> list[Problem]:
     """Cross-key rules of ``[rig]``: contact stations, lateral position, excitation, solver."""
     rig = config.rig
     if rig is None:
@@ -346,7 +344,7 @@ def load_transfer(rig: RigSpec) -> float:
     return rig.lateral_force * rig.lateral_force_height / (2.0 * rig.half_gauge)
 
 
-def _load_transfer_problems(config: Config) -> list[Problem]:
+def _load_transfer_problems(config: "Config") -> list[Problem]:
     rig = config.rig
     assert rig is not None
     out: list[Problem] = []
@@ -383,7 +381,7 @@ def _load_transfer_problems(config: Config) -> list[Problem]:
     return out
 
 
-def _multibody_problems(config: Config) -> list[Problem]:
+def _multibody_problems(config: "Config") -> list[Problem]:
     """Rules of ``[rig.suspension]``, ``[rig.roller]`` and ``[rig.spin]``."""
     rig = config.rig
     assert rig is not None
@@ -432,7 +430,7 @@ def _multibody_problems(config: Config) -> list[Problem]:
     return out
 
 
-def _bending_problems(config: Config, contacts: list[str]) -> list[Problem]:
+def _bending_problems(config: "Config", contacts: list[str]) -> list[Problem]:
     """Rules of ``[rig.bending]``: shapes at the contact stations, the vertical modes' rigid
     bounce and roll, the Hertz contact's geometry."""
     rig = config.rig
