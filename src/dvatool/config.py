@@ -7,10 +7,11 @@ the same order. Every problem is one line naming the file, the key path and what
 (:mod:`dvatool.io.problems`); all problems of a file are collected before anything is computed.
 """
 
+from functools import cache
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import PrivateAttr, ValidationError
+from pydantic import PrivateAttr, ValidationError, create_model
 
 from dvatool.corrugation.schema import (
     ContactSpec,
@@ -23,7 +24,7 @@ from dvatool.corrugation.schema import (
 from dvatool.criteria import CriteriaSpec, criteria_problems
 from dvatool.design.schema import DesignSpec, absorber_names, absorber_problems
 from dvatool.durability.schema import ServiceSpec, service_problems
-from dvatool.io.fields import Section, Text
+from dvatool.io.fields import NotInFile, Section, Text
 from dvatool.io.problems import ConfigError, Problem, problems_from_validation
 from dvatool.io.toml import read_toml
 from dvatool.materials.schema import MaterialSpec, material_problems
@@ -82,6 +83,50 @@ class Config(Section):
         return self._source
 
 
+_LEFT_OUT = Annotated[Any, NotInFile("a key this file leaves out: its default, never validated")]
+_PARTIAL = "_Config_without__"  # the qualified name of a partial model: see _model_of
+
+
+def _sections(data: dict[str, Any]) -> frozenset[str]:
+    """The keys of :class:`Config` that a document gives (or whose type it must be checked
+    against): all but the optional ones it leaves out."""
+    fields = Config.model_fields
+    return frozenset(k for k, f in fields.items() if k in data or f.is_required())
+
+
+@cache
+def _model_of(given: frozenset[str]) -> type[Config]:
+    """The model that validates a document giving the keys ``given``: :class:`Config`, each
+    optional key the document leaves out typed ``Any`` with its default (never validated; no
+    key of the file for :func:`~dvatool.io.fields.field_quantities` and the plausibility).
+
+    The same checks and the same error lines as ``Config``'s (a key left out is never
+    validated), but pydantic builds the validator of the sections present only: a config
+    without ``[rig]``, ``[track]``, ``[service]``, ``[criteria]`` ... does not pay for theirs
+    (a third of a bench ``design``'s validation time). The class is ``Config``'s subclass, named
+    ``Config`` (its qualified name says which keys it leaves out; it pickles by that name).
+    """
+    absent = sorted(k for k in Config.model_fields if k not in given)
+    if not absent:
+        return Config
+    fields: dict[str, Any] = {
+        k: (_LEFT_OUT, Config.model_fields[k].get_default(call_default_factory=False))
+        for k in absent
+    }
+    model = create_model("Config", __base__=Config, __module__=__name__, **fields)
+    model.__qualname__ = _PARTIAL + "__".join(absent)
+    model.__doc__ = Config.__doc__
+    return model
+
+
+def __getattr__(name: str) -> Any:
+    if name.startswith(_PARTIAL):  # a partial model, by its qualified name (unpickling)
+        absent = set(name.removeprefix(_PARTIAL).split("__"))
+        if absent <= set(Config.model_fields):
+            return _model_of(frozenset(Config.model_fields) - absent)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 def semantic_problems(config: Config, *, need_model: bool = True) -> list[Problem]:
     """Rules that involve more than one key (all of them, collected, in a fixed order).
 
@@ -125,7 +170,7 @@ def parse_config(
     """Validate a parsed document: schema first, then the cross-key rules
     (``need_model``: see :func:`semantic_problems`)."""
     try:
-        config = Config.model_validate(data)
+        config = _model_of(_sections(data)).model_validate(data)
     except ValidationError as exc:
         raise ConfigError(file, problems_from_validation(exc, Config)) from None
     problems = semantic_problems(config, need_model=need_model)
