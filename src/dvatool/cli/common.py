@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from enum import StrEnum
 from functools import cache
 from pathlib import Path
@@ -65,6 +67,22 @@ StrictOption = Annotated[
         "--strict", help="Implausible values (likely unit slips) are errors (exit 2), not warnings."
     ),
 ]
+
+
+@contextmanager
+def lasting() -> Iterator[None]:
+    """A start-up step whose objects live as long as the command (modules, classes, the
+    validated config): the garbage collector is paused while they are made and then never
+    scans them again (``gc.freeze``). Start-up makes ~10^5 such objects: ~100 collections
+    scanning them were a tenth of ``dvatool design``'s own start-up time."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        if enabled:
+            gc.enable()
 
 
 def use_file_backend() -> None:
@@ -142,11 +160,12 @@ def load_or_exit(path: Path, *, strict: bool = False, need_model: bool = True) -
     from dvatool.config import load_config
     from dvatool.io.problems import ConfigError
 
-    try:
-        config = load_config(path, need_model=need_model, warn=False)  # printed below
-    except ConfigError as exc:
-        fail_input(exc.lines())
-    lines = implausible_lines(config, path)
+    with lasting():
+        try:
+            config = load_config(path, need_model=need_model, warn=False)  # printed below
+        except ConfigError as exc:
+            fail_input(exc.lines())
+        lines = implausible_lines(config, path)
     if strict and lines:
         fail_input([f"{line} (--strict)" for line in lines])
     for line in lines:
@@ -159,7 +178,8 @@ def evaluation_or_exit(
 ) -> Evaluation:
     """The :class:`~dvatool.evaluation.Evaluation` of ``path`` (:func:`load_or_exit`):
     every analysis a command runs takes its design, rings and stations from it."""
-    from dvatool.evaluation import Evaluation
+    with lasting():
+        from dvatool.evaluation import Evaluation  # and the registry of analyses
 
     config = load_or_exit(path, strict=strict)
     ev = Evaluation(config, path, seed=seed)
