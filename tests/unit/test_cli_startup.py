@@ -113,3 +113,30 @@ def test_root_help_lists_the_commands_as_the_whole_app_does(argv):
     assert got[0].stderr.strip().splitlines()[-1] == ("exit 0" if argv else "exit 2")
     for name in COMMANDS:
         assert f"  {name} " in got[0].stdout + got[0].stderr
+
+
+def test_start_up_objects_are_frozen_only_in_a_one_command_process(monkeypatch):
+    """``lasting``: in ``dvatool``'s own process (main() says so) the start-up's objects are
+    frozen and the collector runs again after; under a CliRunner nothing changes."""
+    import gc
+
+    from dvatool.cli import common
+
+    before = gc.get_freeze_count()
+    res = CliRunner().invoke(make_app(["design"]), ["design", str(BENCH), "-f", "json"])
+    assert res.exit_code == 0 and gc.get_freeze_count() == before and gc.isenabled()
+    monkeypatch.setattr(common, "_PROCESS", [True])
+    try:
+        with common.lasting():
+            assert not gc.isenabled()
+            made = [[i] for i in range(1000)]
+        assert gc.isenabled() and gc.get_freeze_count() >= before + len(made)
+    finally:
+        gc.unfreeze()
+    gc.disable()  # a collector switched off by the caller stays off
+    try:
+        with common.lasting():
+            pass
+        assert not gc.isenabled()
+    finally:
+        gc.enable()

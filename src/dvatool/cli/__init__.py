@@ -20,7 +20,7 @@ from typing import Any
 import typer
 
 from dvatool import __version__
-from dvatool.cli.common import lasting, use_file_backend
+from dvatool.cli.common import lasting, one_command_process, use_file_backend
 
 # command name -> module of dvatool.cli defining a function of that name, in --help order
 COMMANDS: dict[str, str] = {
@@ -128,6 +128,7 @@ def main() -> None:
         names = None if command is None else [command]
     completing = any(k.startswith("_DVATOOL_COMPLETE") for k in os.environ)
     listing = argv in ([], ["--help"]) and not completing  # the root help: the list only
+    one_command_process()
     with lasting():  # the command's module, its typer command and what typer parses it with
         if command is not None:  # a pydantic TypeAdapter per parameter (typer 0.29)
             from pydantic import BaseModel, TypeAdapter  # noqa: F401

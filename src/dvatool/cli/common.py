@@ -69,20 +69,32 @@ StrictOption = Annotated[
 ]
 
 
+_PROCESS: list[bool] = []  # [True] once main() runs: this process is one dvatool command
+
+
+def one_command_process() -> None:
+    """Say that this process runs one command and exits (:func:`dvatool.cli.main`): its
+    start-up objects may be frozen (:func:`lasting`)."""
+    _PROCESS[:] = [True]
+
+
 @contextmanager
 def lasting() -> Iterator[None]:
     """A start-up step whose objects live as long as the command (modules, classes, the
     validated config): the garbage collector is paused while they are made and then never
-    scans them again (``gc.freeze``). Start-up makes ~10^5 such objects: ~100 collections
-    scanning them were a tenth of ``dvatool design``'s own start-up time."""
-    enabled = gc.isenabled()
+    scans them again (``gc.freeze``), in a process that runs one command
+    (:func:`one_command_process`; elsewhere, as under a test's ``CliRunner`` or in a notebook,
+    nothing changes). Start-up makes ~10^5 such objects: the collections scanning them were a
+    sixth to a fifth of ``dvatool design``'s CPU time (issue 29, paired runs)."""
+    if not _PROCESS or not gc.isenabled():
+        yield
+        return
     gc.disable()
     try:
         yield
     finally:
         gc.freeze()
-        if enabled:
-            gc.enable()
+        gc.enable()
 
 
 def use_file_backend() -> None:
