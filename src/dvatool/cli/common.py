@@ -169,10 +169,10 @@ def load_or_exit(path: Path, *, strict: bool = False, need_model: bool = True) -
     """Read and validate ``path``; bad input exits 2. Implausible values (likely unit slips,
     :mod:`dvatool.plausibility`) are warnings on stderr, errors with ``strict``.
     ``need_model=False``: a config of ``[[measurements]]`` without modes is valid (identify)."""
-    from dvatool.config import load_config
-    from dvatool.io.problems import ConfigError
+    with lasting():  # the config models' modules, the validated config
+        from dvatool.config import load_config
+        from dvatool.io.problems import ConfigError
 
-    with lasting():
         try:
             config = load_config(path, need_model=need_model, warn=False)  # printed below
         except ConfigError as exc:
