@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from enum import StrEnum
 from functools import cache
 from pathlib import Path
@@ -65,6 +67,34 @@ StrictOption = Annotated[
         "--strict", help="Implausible values (likely unit slips) are errors (exit 2), not warnings."
     ),
 ]
+
+
+_PROCESS: list[bool] = []  # [True] once main() runs: this process is one dvatool command
+
+
+def one_command_process() -> None:
+    """Say that this process runs one command and exits (:func:`dvatool.cli.main`): its
+    start-up objects may be frozen (:func:`lasting`)."""
+    _PROCESS[:] = [True]
+
+
+@contextmanager
+def lasting() -> Iterator[None]:
+    """A start-up step whose objects live as long as the command (modules, classes, the
+    validated config): the garbage collector is paused while they are made and then never
+    scans them again (``gc.freeze``), in a process that runs one command
+    (:func:`one_command_process`; elsewhere, as under a test's ``CliRunner`` or in a notebook,
+    nothing changes). Start-up makes ~10^5 such objects: the collections scanning them were a
+    sixth to a fifth of ``dvatool design``'s CPU time (issue 29, paired runs)."""
+    if not _PROCESS or not gc.isenabled():
+        yield
+        return
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        gc.enable()
 
 
 def use_file_backend() -> None:
@@ -139,14 +169,15 @@ def load_or_exit(path: Path, *, strict: bool = False, need_model: bool = True) -
     """Read and validate ``path``; bad input exits 2. Implausible values (likely unit slips,
     :mod:`dvatool.plausibility`) are warnings on stderr, errors with ``strict``.
     ``need_model=False``: a config of ``[[measurements]]`` without modes is valid (identify)."""
-    from dvatool.config import load_config
-    from dvatool.io.problems import ConfigError
+    with lasting():  # the config models' modules, the validated config
+        from dvatool.config import load_config
+        from dvatool.io.problems import ConfigError
 
-    try:
-        config = load_config(path, need_model=need_model, warn=False)  # printed below
-    except ConfigError as exc:
-        fail_input(exc.lines())
-    lines = implausible_lines(config, path)
+        try:
+            config = load_config(path, need_model=need_model, warn=False)  # printed below
+        except ConfigError as exc:
+            fail_input(exc.lines())
+        lines = implausible_lines(config, path)
     if strict and lines:
         fail_input([f"{line} (--strict)" for line in lines])
     for line in lines:
@@ -159,7 +190,8 @@ def evaluation_or_exit(
 ) -> Evaluation:
     """The :class:`~dvatool.evaluation.Evaluation` of ``path`` (:func:`load_or_exit`):
     every analysis a command runs takes its design, rings and stations from it."""
-    from dvatool.evaluation import Evaluation
+    with lasting():
+        from dvatool.evaluation import Evaluation  # and the registry of analyses
 
     config = load_or_exit(path, strict=strict)
     ev = Evaluation(config, path, seed=seed)
