@@ -37,3 +37,13 @@ def test_frequency_limit_is_named():
 
 def test_all_modes_need_no_note():
     assert footer("--count", "0")[-1].startswith("m_eff")
+
+
+def test_a_negative_count_or_frequency_is_one_line_exit_2():
+    for args, line in (
+        (["--count", "-1"], "error: --count: expected a number of modes >= 0 (0: all) (got -1)"),
+        (["--max-frequency", "-5"], "error: --max-frequency: expected a frequency > 0 Hz (got -5)"),
+    ):
+        r = CliRunner().invoke(app, ["modes", METRO, *args])
+        assert r.exit_code == 2
+        assert r.stderr.strip() == line

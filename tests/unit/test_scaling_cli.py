@@ -313,3 +313,12 @@ def test_a_semicolon_roughness_file_is_said_so(tmp_path):
         "dvatool reads comma-separated values with a decimal point; export it so, or replace "
         "the decimal commas by points, then the semicolons by commas"
     ]
+
+
+def test_format_is_for_explain_only():
+    r = run("-e", "4", "--format", "json", str(METRO))
+    assert r.exit_code == 2
+    assert r.stderr.strip() == (
+        "error: --format json: --format is for --explain; a scaled file keeps its own format "
+        "(TOML, JSON or CSV, as FILE)"
+    )

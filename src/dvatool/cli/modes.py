@@ -90,6 +90,10 @@ def modes(
     """
     from dvatool.io.files import OutputOptions
 
+    if count is not None and count < 0:
+        fail_input([f"--count: expected a number of modes >= 0 (0: all) (got {count})"])
+    if max_frequency is not None and not max_frequency > 0:
+        fail_input([f"--max-frequency: expected a frequency > 0 Hz (got {max_frequency:g})"])
     speeds: list[float] = []
     if speed is not None:
         problems = [] if bending else ["--speed: needs --bending (the whirl of the bending modes)"]

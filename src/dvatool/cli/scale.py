@@ -77,6 +77,13 @@ def scale(
         return
     if file is None:
         fail_input(["missing FILE to scale (or --explain for the table)"])
+    if format is not OutputFormat.table:
+        fail_input(
+            [
+                f"--format {format.value}: --format is for --explain; a scaled file keeps its "
+                "own format (TOML, JSON or CSV, as FILE)"
+            ]
+        )
     if e is None:
         fail_input(["--factor: missing: give the length factor e, e.g. --factor 0.25"])
     if out is not None:
