@@ -322,8 +322,9 @@ def _monte_carlo(
         fail_input([f"{name}: sensitivity.scatter: {exc}"])
     finally:
         bar.close()
+    per = f" ({mc.samples} samples x {len(studies)} response stations)" if len(studies) > 1 else ""
     info(
-        f"{mc.samples * len(studies)} designs in {mc.seconds:.2f} s "
+        f"{mc.samples * len(studies)} designs{per} in {mc.seconds:.2f} s "
         f"({mc.samples * len(studies) / mc.seconds:,.0f} designs/s, "
         f"{workers} worker{'s' if workers > 1 else ''})"
     )
