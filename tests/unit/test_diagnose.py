@@ -9,6 +9,7 @@ torsional absorber is said to address it.
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -248,3 +249,70 @@ def test_flat_roughness_has_nothing_to_attribute(tmp_path):
     assert r.exit_code == 0, r.output
     assert json.loads(r.stdout)["wavelengths"] == []
     assert "no corrugation to attribute" in r.stderr
+
+
+def test_a_header_alone_is_one_line_and_nothing_else(tmp_path):
+    for header, need in (("distance_m,roughness_m", "256"), ("wavelength_m,level_db", "7")):
+        path = _write(tmp_path, header + "\n")
+        r = _diagnose("--roughness", path, "--speed", "10")
+        assert r.exit_code == 2
+        assert r.stderr.strip().splitlines() == [f"error: {path}: 0 points: a " + (
+            "record" if need == "256" else "spectrum") + f" needs at least {need}"]  # fmt: skip
+
+
+def test_a_record_in_mm_still_writes_its_figure(tmp_path):
+    """distance_m in mm (2 m spacing): a warning, and --out writes every file (the figure had no
+    EN 15610 band to draw and raised IndexError)."""
+    x = np.arange(3000) * 2.0
+    path = _write(tmp_path, _record(x, 10e-6 * np.sin(2 * np.pi * x / 167.6)))
+    out = tmp_path / "out"
+    r = _diagnose("--roughness", path, "--speed", "10", "--out", str(out))
+    assert r.exit_code == 0, r.output
+    assert "is distance_m in mm (x 1e-3)?" in r.stderr
+    assert (out / "roughness.png").stat().st_size > 10_000
+
+
+def test_roll_slip_is_said_not_ranked_through():
+    """0.32 m at 20 m/s (62.5 Hz) on the metro curve: without absorbers the creep loop is
+    unstable at every frequency (roll-slip, Re G undefined); the verdict said "a torsional
+    absorber does not address this corrugation" from a bending mode winning by nearness."""
+    r = _diagnose("--wavelength", "0.32", "--speed", "20", "--format", "json")
+    assert r.exit_code == 0, r.output
+    d = json.loads(r.stdout)
+    w = d["wavelengths"][0]
+    assert w["growth"] is None and w["growth_with"] > 0
+    assert w["verdict"].startswith(
+        "Roll-slip at every frequency from 50.7 to 173.8 Hz without absorbers"
+    )
+    assert "torsion mode 1 (58.62 Hz, +6.6 %) is the nearest" in w["verdict"]
+    assert w["verdict"].endswith("a torsional absorber addresses this corrugation.")
+    assert any(
+        "roll-slip without absorbers at every frequency from 50.7" in x for x in d["warnings"]
+    )
+
+
+def test_candidates_sharing_a_growth_peak_are_said_uncertain():
+    """A flexible tram wheelset written by a new-user trial: at 239.4 Hz torsion 2 and bending 2
+    find the same growth peak (their bands overlap), at 93.3 Hz torsion 1, bending 1 and P2;
+    the verdict named the first in list order as if the growth had told them apart."""
+    config = str(Path(__file__).resolve().parents[1] / "data" / "trial_tram_track.toml")
+    r = CliRunner().invoke(
+        app, ["diagnose", config, "--wavelength", "0.03341,0.08574", "--format", "json"]
+    )
+    assert r.exit_code == 0, r.output
+    first, second = (w["verdict"] for w in json.loads(r.stdout)["wavelengths"])
+    assert first.startswith(
+        "Attribution uncertain: torsion mode 2 and the antisymmetric bending mode 2 share the "
+        "growth peak at 239.4 Hz"
+    )
+    assert second.startswith(
+        "Attribution uncertain: torsion mode 1 and the symmetric bending mode 1 and the P2 "
+        "resonance share the growth peak at 93.3 Hz"
+    )
+
+
+def test_a_wavelength_in_mm_is_warned():
+    r = _diagnose("--wavelength", "167.6", "--speed", "10")
+    assert r.exit_code == 0, r.output
+    assert "--wavelength 167.6 m: rail corrugation is shorter than 3 m" in r.stderr
+    assert "is it in mm (x 1e-3)?" in r.stderr

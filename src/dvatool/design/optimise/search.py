@@ -39,6 +39,11 @@ Method = Literal["h-infinity", "h2", "loss-factor"]
 REPORT_SCATTER_SAMPLES = 9  # host frequency scalings for the reported worst case
 TUNING_RANGE = 4.0  # k_a may move by this factor either way from equal peak (tuning x2)
 DAMPING_RANGE = 50.0  # c_a likewise
+XATOL = 1e-5  # Nelder-Mead tolerance on the log-parameters (relative on k_a, c_a) [-]
+# ... and on the objective (ln of measure ratios): fatol = FATOL_PER_XATOL2 xatol^2, the value
+# error of a smooth minimum being quadratic in the parameters' (1e-10 for xatol 1e-6, 1e-8 -
+# 8.7e-8 dB - for XATOL)
+FATOL_PER_XATOL2 = 100.0
 
 
 @dataclass(frozen=True)
@@ -201,7 +206,7 @@ def minimise_search(
     xatol: float,
     restarts: int = 1,
     first_step: float = 1.0,
-    speculate: bool = True,
+    speculate: bool | Sequence[int] = True,
 ) -> Generator[Request, np.ndarray, SearchOutcome]:
     """:func:`minimise` as a generator of :class:`Request` s (for :func:`drive` or
     :func:`~dvatool.design.optimise.simplex.drive_many`); the search is
@@ -226,7 +231,13 @@ def minimise_search(
         simplex = np.vstack([z, z + np.diag(steps * scale)])
         simplex = np.clip(simplex, lows, highs)
         nm = nelder_mead(
-            simplex, lows, highs, xatol=xatol, fatol=1e-10, maxfev=500 * n, speculate=speculate
+            simplex,
+            lows,
+            highs,
+            xatol=xatol,
+            fatol=FATOL_PER_XATOL2 * xatol**2,
+            maxfev=500 * n,
+            speculate=speculate,
         )
         points = next(nm)
         try:
@@ -277,7 +288,7 @@ class _Search:
     targets: dict[int, Target]
     z: dict[int, np.ndarray]
     zmin: float  # damping ratio spacing the peak grids [-]
-    speculate: bool = True  # Nelder-Mead asks for its candidates together
+    speculate: bool | Sequence[int] = True  # Nelder-Mead's candidates asked for together
 
     @property
     def chosen(self) -> list[int]:
@@ -335,7 +346,12 @@ def _one_by_one(
     outcome: dict[int, SearchOutcome] = {}
     for i in s.chosen:
         out = yield from minimise_search(
-            s.problem, [s.free[i]], [s.targets[i]], s.z[i], xatol=xatol, speculate=s.speculate
+            s.problem,
+            [s.free[i]],
+            [s.targets[i]],
+            s.z[i],
+            xatol=xatol,
+            speculate=s.speculate,
         )
         s.z[i] = out.z
         s.problem.params = apply_all(s.problem, [s.free[i]], out.z)
@@ -402,7 +418,7 @@ def optimise_absorbers(
     goals: Sequence[Goal | None],
     *,
     joint: bool = True,
-    xatol: float = 1e-6,
+    xatol: float = XATOL,
     springs: Sequence[Spring | None] | None = None,
     compare_unconstrained: bool = True,
 ) -> list[Absorber]:
@@ -463,10 +479,10 @@ def optimise_absorbers_search(
     goals: Sequence[Goal | None],
     *,
     joint: bool = True,
-    xatol: float = 1e-6,
+    xatol: float = XATOL,
     springs: Sequence[Spring | None] | None = None,
     compare_unconstrained: bool = True,
-    speculate: bool = True,
+    speculate: bool | Sequence[int] = True,
 ) -> Generator[Request, np.ndarray, list[Absorber]]:
     """:func:`optimise_absorbers` as a generator of :class:`Request` s (for
     :func:`~dvatool.design.optimise.simplex.drive_many`: several optimisations in lock-step,
@@ -482,8 +498,8 @@ def optimise_absorbers_search(
         return reference
     search = _start(model, reference, station, chosen, springs)
     search.speculate = speculate
-    outcome = yield from _one_by_one(search, xatol)
     joint = bool(joint and len(search.chosen) > 1)
+    outcome = yield from _one_by_one(search, xatol)
     if joint:
         outcome = yield from _jointly(search, outcome, xatol)
     final = _found(search)
@@ -633,7 +649,7 @@ def optimise_absorber(
     goal: Goal,
     *,
     others: Sequence[Absorber] = (),
-    xatol: float = 1e-6,
+    xatol: float = XATOL,
 ) -> Absorber:
     """Optimise one absorber (its equal-peak design) for ``goal``, ``others`` installed and
     kept fixed. See :func:`optimise_absorbers` for its ``optimisation`` record."""
