@@ -13,7 +13,16 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 from pydantic import BeforeValidator
 from pydantic_core import PydanticCustomError
 
-from dvatool.io.fields import Fraction, Number, Positive, Section, Text, as_number, as_positive
+from dvatool.io.fields import (
+    Fraction,
+    Number,
+    Positive,
+    Section,
+    Text,
+    as_number,
+    as_positive,
+    element,
+)
 from dvatool.io.problems import Problem, did_you_mean, show_value
 from dvatool.units import (
     FORCE,
@@ -48,7 +57,7 @@ def _positive_or_range(value: Any) -> float | tuple[float, float]:
                 "expected a number or a pair [start, stop] (got an array of {count})",
                 {"count": len(value)},
             )
-        start, stop = (as_positive(v) for v in value)
+        start, stop = (element(i, as_positive, v) for i, v in enumerate(value))
         if not start < stop:
             raise PydanticCustomError(
                 "dva_range",
@@ -64,7 +73,7 @@ def _number_or_list(value: Any) -> float | list[float]:
     if isinstance(value, list | tuple):
         if not value:
             raise PydanticCustomError("dva_list", "expected a number or a non-empty array", {})
-        return [as_number(v) for v in value]
+        return [element(i, as_number, v) for i, v in enumerate(value)]
     return as_number(value)
 
 

@@ -44,6 +44,17 @@ def as_number(value: Any) -> float:
     return value
 
 
+def element(index: int, check: Any, value: Any) -> Any:
+    """``check(value)`` for element ``index`` of an array: its error carries the index, which
+    :func:`dvatool.io.problems.problems_from_validation` adds to the key path (``a.b[0]``)."""
+    try:
+        return check(value)
+    except PydanticCustomError as exc:
+        raise PydanticCustomError(
+            exc.type, exc.message_template, {**(exc.context or {}), "index": index}
+        ) from None
+
+
 def as_positive(value: Any) -> float:
     """A number > 0."""
     value = as_number(value)

@@ -156,6 +156,9 @@ def problems_from_validation(error: ValidationError, root: type[BaseModel]) -> l
             message = f"{err['msg'].lower()} (got {show_value(value)})"
         elif kind.startswith("dva_"):
             message = err["msg"]
+            index = (err.get("ctx") or {}).get("index")
+            if index is not None:  # an element of an array checked by io.fields.element
+                loc = (*loc, int(index))
         else:
             message = f"{err['msg']} (got {show_value(value)})"
         out.append(Problem(key_path(loc), message))

@@ -18,6 +18,7 @@ from dvatool.io.fields import (
     Whole,
     as_non_negative,
     as_number,
+    element,
 )
 from dvatool.io.problems import Problem, show_value
 from dvatool.units import (
@@ -44,7 +45,7 @@ def _scatter_width(value: Any) -> float | tuple[float, float]:
                 "expected a number or a pair [low, high] (got an array of {count})",
                 {"count": len(value)},
             )
-        low, high = (as_number(v) for v in value)
+        low, high = (element(i, as_number, v) for i, v in enumerate(value))
         if high < low:
             raise PydanticCustomError(
                 "dva_pair",
