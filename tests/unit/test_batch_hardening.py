@@ -190,6 +190,11 @@ def test_batch_on_a_mutated_config_leaves_complete_files_only(tmp_path, case):
     doc, _, _ = case
     file = write_toml(tmp_path, doc)
     out = tmp_path / "out"
+    # tmp_path is shared by hypothesis' examples: start from an empty folder (a failed
+    # example left its files, and the next one then failed on them)
+    if out.exists():
+        for p in sorted(out.rglob("*"), reverse=True):
+            p.rmdir() if p.is_dir() else p.unlink()
     res = CliRunner().invoke(app, ["batch", str(file), "--out", str(out), "-j", "1", "-f", "json"])
     assert res.exception is None or isinstance(res.exception, SystemExit), repr(res.exception)
     assert "Traceback" not in res.output
@@ -204,8 +209,12 @@ def test_batch_on_a_mutated_config_leaves_complete_files_only(tmp_path, case):
     else:
         assert entries == ["mutated", "summary.csv", "summary.json"]
         assert_finite(json.loads((out / "mutated" / "design.json").read_text()))
-        rows = (out / "mutated" / "receptance.csv").read_text().splitlines()
-        assert len(rows) > 2000 and all(r.count(",") == 4 for r in rows)
+        # one receptance.csv, or receptance_<station>.csv per response station
+        tables = sorted((out / "mutated").glob("receptance*.csv"))
+        assert tables
+        for table in tables:
+            rows = table.read_text().splitlines()
+            assert len(rows) > 2000 and all(r.count(",") == 4 for r in rows), table.name
     # reset for the next example (tmp_path is shared by hypothesis' examples)
     for p in sorted(out.rglob("*"), reverse=True):
         p.rmdir() if p.is_dir() else p.unlink()
