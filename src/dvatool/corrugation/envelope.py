@@ -90,24 +90,30 @@ class SpeedEnvelope:
     undefined: np.ndarray | None = None
 
 
-def _refined_peak(model, bare, contact, case, installed, op, f, k, g_k, f_k):
-    """The grid peak ``k`` refined between its neighbours by bounded Brent (as the main
-    spectrum's, :func:`dvatool.corrugation.run.spectrum`): at the operating speed the envelope's
-    months are then the main table's. Returns (frequency [Hz], Re G [-])."""
-    from scipy.optimize import minimize_scalar
+def point_growth(model, bare, contact: str, absorbers: list, op: OperatingPoint, f_hz: float):
+    """Re G [-] at one frequency [Hz] at ``contact`` (seed Eq. 16 at the operating point
+    ``op``), with ``absorbers`` on ``model``, or without any on ``bare`` (its R_zz: no rings on
+    the axle), and whether the creep loop is in roll-slip there (then Re G is not defined)."""
+    w = np.array([TWO_PI * f_hz])
+    m = (model if absorbers else bare).at(contact)
+    r_xx = m.wheel_longitudinal(w, absorbers) + m.rail_longitudinal(w)
+    growth = float(growth_coefficient(w, m.vertical(w), r_xx, op).real[0])
+    return growth, bool(roll_slip_flags(w, r_xx, op)[0])
 
-    m = (bare if case == 0 else model).at(contact)
+
+def _refined_peak(model, bare, contact, case, installed, op, f, k, g_k, f_k):
+    """The grid peak ``k`` refined between its neighbours (:func:`dvatool.model.peaks.
+    refine_max`, as the main spectrum's, :func:`dvatool.corrugation.run.spectrum`): at the
+    operating speed the envelope's months are then the main table's. Returns (frequency [Hz],
+    Re G [-])."""
+    from dvatool.model.peaks import refine_max
+
     absorbers = [] if case == 0 else installed
 
-    def minus_growth(x: float) -> float:
-        w = np.array([TWO_PI * x])
-        r_xx = m.wheel_longitudinal(w, absorbers) + m.rail_longitudinal(w)
-        return -float(growth_coefficient(w, m.vertical(w), r_xx, op).real[0])
+    def growth_at(x: float) -> float:
+        return point_growth(model, bare, contact, absorbers, op, x)[0]
 
-    res = minimize_scalar(
-        minus_growth, bounds=(f[k - 1], f[k + 1]), method="bounded", options={"xatol": 1e-6}
-    )
-    return (float(res.x), float(-res.fun)) if -res.fun > g_k else (f_k, g_k)
+    return refine_max(growth_at, f[k - 1], f[k + 1], f_k, g_k, xatol=1e-6)
 
 
 def speed_envelope(

@@ -534,7 +534,7 @@ def spectrum(
 ) -> GrowthSpectrum:
     """Mask the flagged points, locate the peak (grid, then bounded Brent refinement between
     the neighbouring grid points) and the grinding interval."""
-    from scipy.optimize import minimize_scalar
+    from dvatool.model.peaks import refine_max
 
     growth = np.where(flags, np.nan, g.real)
     if not np.any(np.isfinite(growth)):
@@ -543,15 +543,10 @@ def spectrum(
     peak_f, peak = float(f[k]), float(growth[k])
     if 0 < k < f.size - 1 and not (flags[k - 1] or flags[k + 1]):
 
-        def minus_growth(x: float) -> float:
-            w = np.array([TWO_PI * x])
-            return -float(model.growth(w, absorbers)[0].real[0])
+        def growth_at(x: float) -> float:
+            return float(model.growth(np.array([TWO_PI * x]), absorbers)[0].real[0])
 
-        res = minimize_scalar(
-            minus_growth, bounds=(f[k - 1], f[k + 1]), method="bounded", options={"xatol": 1e-6}
-        )
-        if -res.fun > peak:
-            peak_f, peak = float(res.x), float(-res.fun)
+        peak_f, peak = refine_max(growth_at, f[k - 1], f[k + 1], peak_f, peak, xatol=1e-6)
     return GrowthSpectrum(growth, flags, peak_f, peak, float(model.months(peak)))
 
 

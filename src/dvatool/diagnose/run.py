@@ -141,18 +141,16 @@ def p2_frequency_hz(model: Any) -> float | None:
     peaks = np.flatnonzero((force[1:-1] > force[:-2]) & (force[1:-1] >= force[2:])) + 1
     if not peaks.size:
         return None
-    from scipy.optimize import minimize_scalar
+    from dvatool.model.peaks import refine_max
 
     k = int(peaks[0])  # refined between the grid's neighbours (the same at every scale)
 
-    def minus_force(x: float) -> float:
+    def force_at(x: float) -> float:
         wx = np.array([TWO_PI * x])
-        return -float(np.abs(1.0 / (model.vertical(wx) + 1.0 / model.contact.stiffness))[0])
+        return float(np.abs(1.0 / (model.vertical(wx) + 1.0 / model.contact.stiffness))[0])
 
-    res = minimize_scalar(
-        minus_force, bounds=(f[k - 1], f[k + 1]), method="bounded", options={"xatol": 1e-7 * f[k]}
-    )
-    return float(res.x) if -res.fun > force[k] else float(f[k])
+    x, _ = refine_max(force_at, f[k - 1], f[k + 1], float(f[k]), force[k], xatol=1e-7 * f[k])
+    return x
 
 
 def _torsion_change_db(design: Any, frequency_hz: float) -> float | None:
@@ -187,8 +185,7 @@ def _growth_point(config: Config, model: Any, speed: float, file: str):
     """Re G [-] at one frequency [Hz], the worst contact, without (case 0) or with (case 1) the
     absorbers, at ``speed`` [m/s]: the grid's quantity (:func:`_growth_grid`, a contact in
     roll-slip left out, NaN when all are) between its points."""
-    from dvatool.corrugation.envelope import operating_point_at
-    from dvatool.corrugation.growth import growth_coefficient, roll_slip_flags
+    from dvatool.corrugation.envelope import operating_point_at, point_growth
 
     op = operating_point_at(config, float(speed), file)
     installed = list(model.design.absorbers)
@@ -199,15 +196,11 @@ def _growth_point(config: Config, model: Any, speed: float, file: str):
         bare = build_corrugation(config, file, design=model.design)
 
     def at(f_hz: float, case: int) -> float:
-        w = np.array([TWO_PI * f_hz])
         out = np.nan
         for c in model.contacts:
-            m, m0 = model.at(c), bare.at(c)
-            r_zz = (m0 if case == 0 else m).vertical(w)
-            r_xx = m.wheel_longitudinal(w, [] if case == 0 else installed) + m.rail_longitudinal(w)
-            if roll_slip_flags(w, r_xx, op)[0]:
-                continue
-            out = np.fmax(out, float(growth_coefficient(w, r_zz, r_xx, op).real[0]))
+            growth, slips = point_growth(model, bare, c, installed if case else [], op, f_hz)
+            if not slips:
+                out = np.fmax(out, growth)
         return float(out)
 
     return at
@@ -218,19 +211,14 @@ def _refine(f: np.ndarray, g: np.ndarray, k: int, point) -> tuple[float, float]:
     neighbours by bounded Brent on ``point`` (as ``dvatool corrugation`` refines its peaks), so
     that the peak does not depend on where the grid's points fall (a full-scale wheelset and
     its scaled rig, physics.md §5). Without ``point`` or finite neighbours: the grid's."""
-    from scipy.optimize import minimize_scalar
+    from dvatool.model.peaks import refine_max
 
     if point is None or not (0 < k < f.size - 1) or not np.all(np.isfinite(g[k - 1 : k + 2])):
         return float(g[k]), float(f[k])
-    res = minimize_scalar(
-        lambda x: -point(x),
-        bounds=(float(f[k - 1]), float(f[k + 1])),
-        method="bounded",
-        options={"xatol": 1e-7 * float(f[k])},
+    x, y = refine_max(
+        point, float(f[k - 1]), float(f[k + 1]), float(f[k]), float(g[k]), xatol=1e-7 * f[k]
     )
-    if np.isfinite(res.fun) and -res.fun > g[k]:
-        return float(-res.fun), float(res.x)
-    return float(g[k]), float(f[k])
+    return y, x
 
 
 def _band_peak(

@@ -62,6 +62,22 @@ def grid_points(lo: float, hi: float, min_damping: float) -> int:
     return n + n % 2
 
 
+def refine_max(
+    fun: Callable[[float], float], lo: float, hi: float, x: float, y: float, *, xatol: float
+) -> tuple[float, float]:
+    """A grid maximum ``(x, y)`` refined on its bracket [lo, hi] (the neighbouring grid points)
+    by bounded Brent on the scalar ``fun``: the refined ``(x, fun(x))`` when it is higher, else
+    ``(x, y)`` as given. ``xatol`` in the units of x."""
+    from scipy.optimize import minimize_scalar
+
+    res = minimize_scalar(
+        lambda t: -fun(t), bounds=(lo, hi), method="bounded", options={"xatol": xatol}
+    )
+    if np.isfinite(res.fun) and -res.fun > y:
+        return float(res.x), float(-res.fun)
+    return x, y
+
+
 def golden_section_max(
     magnitude: Callable[[np.ndarray], np.ndarray],
     lo: np.ndarray,
