@@ -98,6 +98,7 @@ class Diagnosis:
     verdict: str = ""
     source: str = "given"  # "given" (--wavelength) or "roughness" (a peak of --roughness)
     remark: str = ""  # e.g. a roughness peak that is a harmonic of a stronger one
+    roll_slip: str = ""  # where the creep loop is unstable without absorbers ("at 62.5 Hz")
 
 
 @dataclass(frozen=True)
@@ -415,6 +416,14 @@ def diagnose_one(
             f"{shared[0].reference_frequency_hz:.4g} Hz (their bands overlap; the growth model "
             "cannot tell them apart). First listed: " + said[0].lower() + said[1:]
         )
+    where = ""
+    if said is None:  # roll-slip at f without absorbers: at f alone, or over the whole grid
+        where = (
+            f"at {f:.4g} Hz"
+            if np.any(np.isfinite(grid[1]))
+            else f"at every frequency from {grid[0][0]:.4g} to {grid[0][-1]:.4g} Hz"
+        )
+        said = roll_slip_verdict(candidates, design, f, g_at_with, where=where)
     return Diagnosis(
         wavelength_m=wavelength,
         speed=speed,
@@ -422,15 +431,8 @@ def diagnose_one(
         candidates=candidates,
         growth=g_at,
         growth_with=g_at_with,
-        verdict=said
-        if said is not None
-        else roll_slip_verdict(
-            candidates,
-            design,
-            f,
-            g_at_with,
-            everywhere=None if np.any(np.isfinite(grid[1])) else (grid[0][0], grid[0][-1]),
-        ),
+        verdict=said,
+        roll_slip=where,
     )
 
 
@@ -480,21 +482,17 @@ def roll_slip_verdict(
     frequency_hz: float,
     growth_with: float | None,
     *,
-    everywhere: tuple[float, float] | None = None,
+    where: str,
 ) -> str:
     """The verdict where, without absorbers, the growth model is undefined at the measured
     frequency: the creep loop ``1 + (beta/V) j omega R_xx`` is unstable (self-excited roll-slip,
     the contact sticking and slipping periodically: seed §4, the rutting regime). R_xx is the
     wheelset's torsion (r^2 H) plus the rail, so the roll-slip is torsional: the mechanisms are
-    not ranked by a growth that does not exist, and the nearest torsion mode is named."""
+    not ranked by a growth that does not exist, and the nearest torsion mode is named.
+    ``where``: where the loop is unstable ("at 62.5 Hz", "at every frequency from ...")."""
     torsion = sorted(
         (c for c in candidates if c.kind == "torsion"),
         key=lambda c: abs(np.log(frequency_hz / c.frequency_hz)),
-    )
-    where = (
-        f"at every frequency from {everywhere[0]:.4g} to {everywhere[1]:.4g} Hz"
-        if everywhere
-        else f"at {frequency_hz:.4g} Hz"
     )
     head = (
         f"Roll-slip {where} without absorbers at this speed: the creep loop is unstable (the "
@@ -663,12 +661,11 @@ def run_diagnose(
         for wl, v in zip(wavelengths, speeds, strict=True)
     ]
     for d in diagnoses:
-        if growth and d.growth is not None and not np.isfinite(d.growth):
+        if d.roll_slip:
             warnings.append(
                 f"{d.wavelength_m:.4g} m at {d.speed:g} m/s: roll-slip without absorbers "
-                + d.verdict.split(" without absorbers")[0].removeprefix("Roll-slip ")
-                + " (the creep loop is unstable): the linear growth model does not hold there "
-                "(dvatool corrugation --speeds maps where)"
+                f"{d.roll_slip} (the creep loop is unstable): the linear growth model does not "
+                "hold there (dvatool corrugation --speeds maps where)"
             )
     if roughness is not None:
         from dataclasses import replace
