@@ -235,7 +235,8 @@ def _band_peak(
     interior = np.flatnonzero((gi[1:-1] > gi[:-2]) & (gi[1:-1] >= gi[2:])) + 1
     interior = interior[np.isfinite(gi[interior])]
     if interior.size == 0:
-        at = float(np.interp(centre, f, g))
+        # Re G at the centre itself (not interpolated between grid points: the same at scale)
+        at = float(point(centre)) if point is not None else float(np.interp(centre, f, g))
         return (at if np.isfinite(at) else None), centre
     k = interior[int(np.argmax(gi[interior]))]
     return _refine(f, g, int(inside[k]), point)
