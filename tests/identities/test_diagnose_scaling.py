@@ -36,13 +36,19 @@ def diagnose(config: Path, roughness: Path) -> dict:
     return json.loads(r.stdout)
 
 
-@pytest.fixture(scope="module")
-def pair(tmp_path_factory):
+# the metro curve (rigid wheelset in the growth model) and the Stockholm-like wheelset (two
+# contacts, its flexible wheelset in the growth model), which the refinement was not built on
+CONFIGS = [CONFIG, ROOT / "configs" / "stockholm_metro_curve.toml"]
+
+
+@pytest.fixture(scope="module", params=CONFIGS, ids=lambda p: p.stem)
+def pair(request, tmp_path_factory):
+    config = request.param
     tmp = tmp_path_factory.mktemp("scaled")
     rig, record = tmp / "rig.toml", tmp / "record.csv"
-    rig.write_text(scaled_text(CONFIG, E)[0])
+    rig.write_text(scaled_text(config, E)[0])
     record.write_text(scaled_text(RECORD, E)[0])
-    return diagnose(CONFIG, RECORD), diagnose(rig, record)
+    return diagnose(config, RECORD), diagnose(rig, record)
 
 
 def test_peaks_scale_as_lengths(pair):
