@@ -11,6 +11,7 @@ import csv
 import io
 import json
 import math
+import re
 import shutil
 import uuid
 from dataclasses import dataclass
@@ -148,15 +149,19 @@ def summary_rows(result: BatchResult) -> tuple[list[str], list[list[str]]]:
 
 
 def summary_table(result: BatchResult) -> Any:
-    """A compact table for the terminal: config, status, criteria counts, what went wrong."""
+    """The terminal's summary, narrow whatever the batch: per config its status, its criteria
+    counts and its key figure (the design's attenuation per mode [dB]); below the table one
+    line per failed criterion or error, which the terminal wraps. Every figure of every
+    config is in summary.json / summary.csv (``-f json`` / ``-f csv``)."""
     from dvatool.io.render import Column, Table
 
-    rows = []
+    rows, problems = [], []
     for r in result.records:
         counts = {s: sum(c["status"] == s for c in r["criteria"]) for s in CRITERION_STATUSES}
         shown = ", ".join(f"{n} {s.replace('_', ' ')}" for s, n in counts.items() if n)
-        problems = r["errors"] + [
-            c["message"]
+        problems += [f"{r['config']}: {e}" for e in r["errors"]]
+        problems += [
+            f"{r['config']}: {c['message']}"
             for c in r["criteria"]
             if c["status"] == "fail" or (result.strict and c["status"] == "not_evaluated")
         ]  # --strict: a criterion not evaluated fails the config; say which (as JUnit does)
@@ -165,20 +170,43 @@ def summary_table(result: BatchResult) -> Any:
                 "config": r["config"],
                 "status": r["status"],
                 "criteria": shown or "-",
-                "details": "; ".join(problems),
+                "attenuation": _attenuations(r["figures"]),
             }
         )
     rows += [
-        {"config": j.config_id, "status": "not run", "criteria": "-", "details": ""}
+        {"config": j.config_id, "status": "not run", "criteria": "-", "attenuation": "-"}
         for j in result.not_run
     ]
     columns = [
         Column("config", "config", "s"),
         Column("status", "status", "s"),
         Column("criteria", "criteria", "s"),
-        Column("details", "failed criteria / errors", "s"),
+        Column("attenuation", "attenuation [dB] by mode", "s"),
     ]
-    return Table("Batch summary", columns, rows, name="summary")
+    c = result.counts
+    title = f"Batch summary: {c['total']} config(s), {c['pass']} pass, {c['fail']} fail, " + (
+        f"{c['error']} error" + (f", {c['not_run']} not run" if c["not_run"] else "")
+    )
+    notes = [f"{'Failed criteria and errors' if problems else 'No failed criterion, no error'}:"]
+    notes = [*notes, *problems] if problems else [notes[0][:-1] + "."]
+    notes.append(
+        "attenuation: the design's, at the worst response station (attenuation_db[mode]). "
+        "Every figure of every config: summary.json and summary.csv (--out), or -f json / -f csv."
+    )
+    return Table(title, columns, rows, name="summary", notes=notes)
+
+
+ATTENUATION = re.compile(r"attenuation_db\[(\d+)\]")
+
+
+def _attenuations(figures: dict[str, Any]) -> str:
+    """``1: 22.88, 2: 17.60``: a record's ``attenuation_db[mode]`` figures [dB] (``-``: none)."""
+    found = sorted(
+        (int(m.group(1)), v)
+        for k, v in figures.items()
+        if (m := ATTENUATION.fullmatch(k)) and isinstance(v, int | float)
+    )
+    return ", ".join(f"{mode}: {value:.2f}" for mode, value in found) or "-"
 
 
 def summary_csv(result: BatchResult) -> str:

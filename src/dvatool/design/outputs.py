@@ -26,7 +26,8 @@ def outputs(
     ``receptance.csv`` (frequency [Hz], magnitude [m/N] and phase without/with absorbers) and,
     with plots, ``receptance.<fmt>`` (seed Figure 7 analogue), each ``receptance_<station>`` for
     every response station when there are several and, when an absorber was
-    optimised, ``optimisation.<fmt>``. With ``measurements`` (docs/measurements.md): the
+    optimised, ``optimisation.<fmt>`` (no receptance files for a model without a torsion mode,
+    a rigid body alone). With ``measurements`` (docs/measurements.md): the
     measured attenuation (``measured.csv``, in ``design.json``) and the measured curves in
     ``receptance.<fmt>``."""
     report: Any = DesignReport(result)
@@ -35,6 +36,8 @@ def outputs(
 
         report = MeasuredDesignReport(report, measurements)
     files = report_files(report, "design")
+    if not result.model.torsional_mode_numbers:  # a rigid body alone: no resonance to draw
+        return files
     stations = result.response_stations
     for station in stations:
         table = report.receptance_table(station=station)
@@ -59,7 +62,13 @@ def receptance_stem(result: DesignResult, station: str) -> str:
 
 def design_figures(result: DesignResult) -> dict[str, float | str]:
     """Figures of ``dvatool design`` (a ``DesignResult``): ``attenuation_db[mode]`` [dB], the
-    worst response station's; the reason instead where it is not given (an undamped mode)."""
+    worst response station's; the reason instead where it is not given (an undamped mode, or
+    no absorbers: then for every torsion mode shown without them)."""
+    if not result.absorbers:
+        return {
+            figure_name("attenuation_db", n): "the config has no [[absorbers]]: nothing designed"
+            for n in sorted({m.mode for m in result.untreated})
+        }
     return {
         figure_name("attenuation_db", m.mode): m.note
         if m.attenuation_db is None

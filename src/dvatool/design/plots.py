@@ -83,7 +83,10 @@ def plot_receptance(
         zoom.set_title(f"mode {mode.mode}: {_attenuation_text(shown)}{worst}", fontsize=10)
         axes.append(zoom)
     ax.semilogx(f, r0, ":", color="0.25", lw=1.4, label=without_label)
-    ax.semilogx(f, r1, with_style, color="tab:red", lw=1.4, label=with_label)
+    if result.absorbers:
+        ax.semilogx(f, r1, with_style, color="tab:red", lw=1.4, label=with_label)
+    else:  # nothing designed: the modes an absorber could target, their peaks marked
+        _mark_untreated(ax, result, station, f)
     if measurements:
         from dvatool.measurements.plots import draw_measurements
 
@@ -117,15 +120,47 @@ def plot_receptance(
                 labels.append(label + " (zooms)" if label == "attenuation band" else label)
     fig.legend(handles, labels, loc="outside lower center", fontsize=8, ncols=3, frameon=False)
     title = result.name or "wheelset"
+    nothing = "" if result.absorbers else ", no [[absorbers]]: nothing designed"
     ax.set_title(
         wrap_title(
             ax,
             f"{title}: rolling-direction receptance at {station} "
-            f"(r = {result.model.rolling_radius:g} m)",
+            f"(r = {result.model.rolling_radius:g} m{nothing})",
         ),
         fontsize=10,
     )
     return fig
+
+
+def _mark_untreated(ax: Any, result: DesignResult, station: str, f: np.ndarray) -> None:
+    """No absorbers: each torsion mode in the plotted range labelled and its resonance peak at
+    ``station`` marked (``result.untreated``; not a band edge: a station at a node of the
+    mode has no resonance peak of it)."""
+    label = "peak without"
+    for mode in result.untreated:
+        if mode.station != station or not f[0] <= mode.frequency_hz <= f[-1]:
+            continue
+        ax.axvline(mode.frequency_hz, color="tab:blue", lw=0.8, ls="--", alpha=0.6)
+        ax.annotate(
+            f"mode {mode.mode}\n{mode.frequency_hz:.1f} Hz",
+            (mode.frequency_hz, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(4, -4),
+            textcoords="offset points",
+            va="top",
+            fontsize=8,
+            color="tab:blue",
+        )
+        if np.isfinite(mode.peak_without) and not mode.peak_without_at_edge:
+            ax.plot(
+                mode.peak_frequency_without_hz,
+                db(np.array(mode.peak_without)),
+                "v",
+                color="0.25",
+                ms=6,
+                label=label,
+            )
+            label = "_nolegend_"
 
 
 def _attenuation_text(mode: ModeAttenuation) -> str:

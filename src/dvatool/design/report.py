@@ -61,6 +61,14 @@ MODE_COLUMNS = [
     Column("band_max_attenuation_db", "band max [dB]", ".2f"),
 ]
 STATION_COLUMN = Column("station", "station", "s")
+UNTREATED_COLUMNS = [
+    Column("index", "mode", "d"),
+    Column("frequency_hz", "f [Hz]", ".6g"),
+    Column("damping_ratio", "ζ [-]", ".4g"),
+    Column("peak_without", "peak [m/N]", ".5g"),
+    Column("peak_frequency_without_hz", "f peak [Hz]", ".6g"),
+    Column("peak_without_db", "peak [dB re 1 m/N]", ".2f"),
+]
 
 
 def mode_record(m: ModeAttenuation) -> dict[str, Any]:
@@ -86,6 +94,26 @@ def mode_record(m: ModeAttenuation) -> dict[str, Any]:
     }
     if m.note:
         rec["attenuation_note"] = m.note
+    return rec
+
+
+def untreated_record(m: ModeAttenuation) -> dict[str, Any]:
+    """The JSON/table record of one torsion mode at one response station without absorbers
+    (SI, Hz, dB re 1 m/N): its band and resonance peak (physics.md §2)."""
+    peak = m.peak_without  # inf (JSON null) for an undamped mode
+    rec: dict[str, Any] = {
+        "index": m.mode,
+        "station": m.station,
+        "frequency_hz": m.frequency_hz,
+        "damping_ratio": m.damping_ratio,
+        "band_hz": list(m.band_hz),
+        "peak_without": peak,
+        "peak_frequency_without_hz": m.peak_frequency_without_hz,
+        "peak_without_db": 20.0 * float(np.log10(peak)) if 0.0 < peak < np.inf else None,
+        "peak_without_at_edge": m.peak_without_at_edge,
+    }
+    if m.damping_ratio == 0.0:
+        rec["note"] = "undamped: the peak is unbounded"
     return rec
 
 
@@ -134,8 +162,12 @@ class DesignReport:
             if s in self.result.by_station
         ]
 
+    def untreated_records(self) -> list[dict[str, Any]]:
+        """With no absorbers: every torsion mode's resonance peak at every response station."""
+        return [untreated_record(m) for m in self.result.untreated]
+
     def payload(self) -> dict[str, Any]:
-        return {
+        payload = {
             "name": self.result.name,
             "response_station": self.result.station,
             "response_stations": list(self.result.response_stations),
@@ -144,6 +176,41 @@ class DesignReport:
             "stations": self.station_records(),
             "absorbers": self.absorber_records(),
         }
+        if self.result.untreated:
+            payload["peaks_without"] = self.untreated_records()
+        return payload
+
+    def untreated_tables(self) -> list[Table]:
+        """No absorbers: the torsion modes' resonance peaks without them (nothing designed)."""
+        stations = self.result.response_stations
+        several = len(stations) > 1
+        at = "each response station" if several else stations[0]
+        notes = [
+            "no [[absorbers]]: nothing designed. peak: the highest local maximum of |R| inside "
+            "the mode's band (physics.md §2), what an absorber on the mode would attenuate. "
+            "Modes at 5 times the first torsion's frequency and above (element-level modes of a "
+            "shaft line's mesh) are left out: dvatool modes lists every mode."
+        ]
+        if not self.result.untreated:
+            notes = [
+                "no [[absorbers]]: nothing designed; the model has no torsion mode (only "
+                "the rigid-body rotation): there is no resonance to attenuate."
+            ]
+        notes += [
+            f"mode {m.mode} at {m.station}: the peak is a band edge (no resonance inside the "
+            "band: the station is at or near a node of the mode)"
+            for m in self.result.untreated
+            if m.peak_without_at_edge
+        ]
+        return [
+            Table(
+                f"Without absorbers: resonance peaks at {at}",
+                [STATION_COLUMN, *UNTREATED_COLUMNS] if several else UNTREATED_COLUMNS,
+                self.untreated_records(),
+                name="peaks_without",
+                notes=notes,
+            )
+        ]
 
     def mode_tables(self) -> list[Table]:
         """The attenuation table (worst station per mode) and, for several response stations,
@@ -242,6 +309,8 @@ class DesignReport:
         return out
 
     def tables(self) -> list[Table]:
+        if not self.result.absorbers:
+            return self.untreated_tables()
         return [
             Table("Absorbers", ABSORBER_COLUMNS, self.absorber_records(), name="absorbers"),
             *self.optimisation_tables(),

@@ -217,6 +217,9 @@ class DesignResult:
     stations: tuple[str, ...] = ()
     by_station: dict[str, list[ModeAttenuation]] = field(default_factory=dict)
     flags: list[str] = field(default_factory=list)  # designs that cannot be meant (--strict)
+    # with no absorbers: each torsion mode's resonance peak without them, per response station
+    # (:func:`untreated_modes`; ``peak_with`` equals ``peak_without`` there)
+    untreated: list[ModeAttenuation] = field(default_factory=list)
 
     @property
     def response_stations(self) -> tuple[str, ...]:
@@ -250,6 +253,7 @@ class DesignResult:
         peaks = [m.peak_frequency_without_hz for m in every]
         peaks += [m.peak_frequency_with_hz for m in every]
         peaks += [m.band_max_frequency_with_hz for m in every]
+        peaks += [m.peak_frequency_without_hz for m in self.untreated if lo <= m.frequency_hz <= hi]
         peaks = [f for f in peaks if np.isfinite(f)]
         return np.unique(np.concatenate([grid, peaks]))
 
@@ -351,6 +355,25 @@ def design_flags(model: TorsionModel, absorbers: list[Absorber], result: DesignR
     return out
 
 
+def untreated_modes(model: TorsionModel, stations: Sequence[str]) -> list[ModeAttenuation]:
+    """Each torsion mode below :data:`FAR_ABOVE` times the first (the ones an absorber may
+    target; higher ones are element-level modes of a shaft line's mesh) at every response
+    station, without absorbers: the resonance peak of |R| in its band (physics.md §2), per
+    station in ``stations`` order, modes ascending. ``peak_with`` equals ``peak_without``."""
+    torsion = model.torsional_mode_numbers
+    if not torsion:
+        return []
+    f1 = float(model.frequencies_hz[model.mode_position(torsion[0])])
+    shown = [n for n in torsion if model.frequencies_hz[model.mode_position(n)] < FAR_ABOVE * f1]
+    return [mode_attenuation(model, [], n, s) for s in stations for n in shown]
+
+
+NO_ABSORBERS = (
+    "no [[absorbers]]: nothing to design; the torsion modes' resonance peaks without absorbers "
+    "are reported instead (add an [[absorbers]] entry per mode to treat: docs/input-format.md)"
+)
+
+
 def numerical_problem(exc: BaseException) -> str:
     """One line for an arithmetic failure (overflow, 0/0, ...) in a computation."""
     args = exc.args
@@ -394,7 +417,11 @@ def run_design(
         for m in result.modes
         if m.note
     ]
+    untreated: list[ModeAttenuation] = []
     if not absorbers:
-        warnings.append("no [[absorbers]]: nothing to design or evaluate")
+        warnings.append(NO_ABSORBERS)
+        untreated = untreated_modes(model, result.response_stations)
     flags = design_flags(model, absorbers, result)
-    return DesignResult(**{**result.__dict__, "warnings": warnings + flags, "flags": flags})
+    return DesignResult(
+        **{**result.__dict__, "warnings": warnings + flags, "flags": flags, "untreated": untreated}
+    )
