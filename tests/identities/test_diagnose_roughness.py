@@ -20,6 +20,7 @@ from dvatool.diagnose.roughness import (
     R0,
     band_spectrum,
     record_spectrum,
+    unsearched_warning,
     welch_dof,
 )
 
@@ -112,7 +113,9 @@ def test_a_short_record_finds_the_rutting_near_its_longest_searched_wavelength()
     assert s.wavelength_range_m[1] > 0.3
     assert abs(s.peaks[0].wavelength_m / 0.1675 - 1) < s.peaks[0].resolution
     assert s.peaks[0].amplitude_m == pytest.approx(20e-6, rel=0.05)
-    assert any("are not searched" in w for w in s.warnings)  # up to 0.5 m needs 12 m
+    # up to 0.5 m (where no mechanism sets the limit) needs 12 m; up to 0.3 m, 8 m does
+    assert "a record of 12 m or longer searches up to 0.5 m" in unsearched_warning(s, 0.5)
+    assert unsearched_warning(s, 0.3) is None
 
 
 def test_two_lines_8_percent_apart_are_two_peaks_with_their_own_power():

@@ -77,3 +77,41 @@ def test_the_same_mechanisms_at_frequencies_over_e(pair):
                     assert cb[key] is None
                 else:
                     assert cb[key] == pytest.approx(ca[key], rel=1e-5), key
+
+
+def _searched(warnings: list[str]) -> list[str]:
+    return [w for w in warnings if "are not searched" in w]
+
+
+def test_a_long_enough_record_is_long_enough_at_both_scales(pair):
+    """The shipped 24 m record searches up to 1 m, its 6 m rig image up to 0.25 m: both beyond
+    the slowest mechanism's band at 10 m/s (0.19 m, 0.047 m). The search used to need 0.5 m at
+    every scale: the rig's record got a warning the full-scale one did not."""
+    full, rig = pair
+    assert rig["roughness"]["wavelength_range_m"][1] == pytest.approx(
+        E * full["roughness"]["wavelength_range_m"][1], rel=1e-12
+    )
+    assert _searched(full["warnings"]) == _searched(rig["warnings"]) == []
+
+
+def test_a_short_record_is_short_at_both_scales_by_the_same_rule(tmp_path):
+    """3 m at full scale (searched to 0.125 m) and its 0.75 m rig image: the same warning, every
+    length x e, the mechanism's frequency x 1/e."""
+    lines = RECORD.read_text().splitlines(keepends=True)
+    short = tmp_path / "short.csv"
+    short.write_text("".join(lines[:1503]))  # 2 comments, the header, 1,500 samples of 2 mm
+    rig, record = tmp_path / "rig.toml", tmp_path / "short_rig.csv"
+    rig.write_text(scaled_text(CONFIG, E)[0])
+    record.write_text(scaled_text(short, E)[0])
+    (a,) = _searched(diagnose(CONFIG, short)["warnings"])
+    (b,) = _searched(diagnose(rig, record)["warnings"])
+    assert a.endswith(
+        "wavelengths above 0.125 m are not searched (a 3 m record: Welch segments of 1 m, 8 bins "
+        "at least); a record of 4.5 m or longer searches up to 0.188 m (the band of the slowest "
+        "mechanism, wheelset torsion mode 1 at 58.62 Hz: 1.1 V / f at 10 m/s)"
+    )
+    assert b.endswith(
+        "wavelengths above 0.0312 m are not searched (a 0.75 m record: Welch segments of 0.25 m, "
+        "8 bins at least); a record of 1.13 m or longer searches up to 0.0469 m (the band of the "
+        "slowest mechanism, wheelset torsion mode 1 at 234.5 Hz: 1.1 V / f at 10 m/s)"
+    )

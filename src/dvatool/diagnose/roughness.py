@@ -56,7 +56,7 @@ SPLIT_DB = 3.0  # two maxima in one region above the threshold are two peaks whe
 SIDELOBE_DB = 25.0  # a maximum within SIDELOBE_BINS of a stronger one and this much lower is
 SIDELOBE_BINS = 4  # that one's window sidelobe, not a peak
 JITTER = 0.1  # positions may depart from the uniform grid by this fraction of the step
-CORRUGATION_MAX_M = 0.5  # the longest corrugation wavelength one expects to search [m]
+CORRUGATION_MAX_M = 0.5  # the longest wavelength to search when no mechanism sets it [m]
 NYQUIST_MARGIN = 4  # a peak's wavelength is at least 4 samples
 RESOLUTION_WARNING = 0.05  # relative wavelength resolution above which a warning is given
 
@@ -423,13 +423,6 @@ def record_spectrum(
                 f"±{100 * p.resolution:.0f} % only (Welch segments of {seg_m:.3g} m): "
                 f"a record of at least {3 * need:.3g} m fixes it to ±2 %"
             )
-    if lam_max < CORRUGATION_MAX_M:
-        warnings.append(
-            f"--roughness {file}: wavelengths above {lam_max:.3g} m are not searched (a "
-            f"{n * dx:.3g} m record: Welch segments of {seg_m:.3g} m, 8 bins at least); a "
-            f"record of {3 * SEGMENT_BINS_MIN * CORRUGATION_MAX_M:.3g} m or longer searches up "
-            f"to {CORRUGATION_MAX_M:g} m"
-        )
     slips, notes = _record_plausibility(file, dx, rms)
     warnings += notes
     return RoughnessSpectrum(
@@ -451,6 +444,25 @@ def record_spectrum(
         background=background,
         warnings=slips + warnings,
         slips=slips,
+    )
+
+
+def unsearched_warning(spectrum: RoughnessSpectrum, longest_m: float, why: str = "") -> str | None:
+    """The warning for a record too short to search up to ``longest_m`` [m], the longest
+    wavelength the case needs (``why`` says where it comes from); None when it does, or for a
+    band spectrum. A record of L m searches up to L / 24 (Welch segments of L / 3, at least 8
+    bins above zero wavenumber), so it needs 24 ``longest_m``."""
+    if spectrum.form != "record" or spectrum.samples is None or spectrum.spacing_m is None:
+        return None
+    lam_max = spectrum.wavelength_range_m[1]
+    if not lam_max < longest_m:
+        return None
+    length = spectrum.samples * spectrum.spacing_m
+    return (
+        f"--roughness {spectrum.file}: wavelengths above {lam_max:.3g} m are not searched (a "
+        f"{length:.3g} m record: Welch segments of {spectrum.segment_m:.3g} m, 8 bins at least); "
+        f"a record of {3 * SEGMENT_BINS_MIN * longest_m:.3g} m or longer searches up to "
+        f"{longest_m:.3g} m" + (f" ({why})" if why else "")
     )
 
 

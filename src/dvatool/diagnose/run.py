@@ -467,6 +467,33 @@ def _frequencies(c: dict[str, Any], whirl: dict[int, tuple[float, float]]) -> li
     return [c["frequency_hz"], *(x for x in (pair or ()) if np.isfinite(x))]
 
 
+def longest_wavelength_m(
+    found: list[dict[str, Any]], whirl: dict[int, tuple[float, float]] | None, speed: float
+) -> tuple[float, str]:
+    """The longest wavelength a roughness record must be searched to at ``speed`` [m/s]: the
+    top of the band of the slowest candidate mechanism, ``BAND V / f_min`` (f_min its lowest
+    frequency: natural, or a bending mode's backward whirl at the speed), and why; without a
+    candidate, :data:`dvatool.diagnose.roughness.CORRUGATION_MAX_M`. It scales with the case: a
+    quarter-scale rig at the same speed has four times the frequencies, a quarter of the
+    wavelengths. [m]"""
+    from dvatool.diagnose.roughness import CORRUGATION_MAX_M
+
+    slowest = [
+        (min(f for f in _frequencies(c, whirl or {}) if f > 0.0), c)
+        for c in found
+        if any(f > 0.0 for f in _frequencies(c, whirl or {}))
+    ]
+    if not slowest or speed <= 0.0:
+        return CORRUGATION_MAX_M, ""
+    f_min, c = min(slowest, key=lambda pair: pair[0])
+    longest = BAND * speed / f_min
+    what = c["description"].split(" (")[0]
+    return longest, (
+        f"the band of the slowest mechanism, {what} at {f_min:.4g} Hz: {BAND:g} V / f at "
+        f"{speed:g} m/s"
+    )
+
+
 def _name(c: Candidate) -> str:
     if c.kind == "torsion":
         return f"torsion mode {c.mode}"
@@ -671,7 +698,11 @@ def run_diagnose(
     if roughness is not None:
         from dataclasses import replace
 
+        from dvatool.diagnose.roughness import unsearched_warning
+
         assert roughness_speed is not None
+        longest, why = longest_wavelength_m(found, whirls.get(roughness_speed), roughness_speed)
+        short = unsearched_warning(roughness, longest, why)
         for peak in roughness.peaks:
             d = diagnose_one(
                 config,
@@ -709,7 +740,7 @@ def run_diagnose(
                     f"resolution it may be {names}. Nearest: " + said[0].lower() + said[1:]
                 )
             diagnoses.append(replace(d, source="roughness", remark=remark, verdict=said))
-        warnings += list(roughness.warnings)
+        warnings += list(roughness.warnings) + ([short] if short else [])
         if not roughness.peaks:
             lo, hi = roughness.wavelength_range_m
             warnings.append(
