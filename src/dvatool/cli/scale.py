@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from dvatool.cli.common import fail_input, info, output
+from dvatool.cli.common import fail_input, info, output, warn
 from dvatool.io.render import OutputFormat
 
 
@@ -95,10 +95,13 @@ def scale(
     from dvatool.io.problems import ConfigError
     from dvatool.scaling.scale import scaled_text
 
+    slips: list[str] = []
     try:
-        text, what = scaled_text(file, e)
+        text, what = scaled_text(file, e, warnings=slips)
     except ConfigError as exc:
         fail_input(exc.lines())
+    for line in slips:  # the file scales; a value in another unit would scale wrong
+        warn(line)
     if out is None:
         typer.echo(text, nl=False)
         return

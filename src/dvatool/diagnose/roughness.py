@@ -478,22 +478,98 @@ def _without_sidelobes(tops: list[int], level: np.ndarray) -> list[int]:
     return keep
 
 
+ROUGHNESS_PLAUSIBLE_M = (1e-7, 1e-3)  # rail roughness, RMS: 0.1 um (ground) to 1 mm [m]
+ROUGHNESS_TYPICAL_M = 1e-5  # the middle of that range on a log scale, for the likelier slip [m]
+SPACING_SLIP_M = 0.5  # a record's sample spacing from which it is likely in mm [m]
+
+
+def roughness_unit_slip(file: str, typical_m: float, how: str) -> str | None:
+    """The warning for a record's roughness outside :data:`ROUGHNESS_PLAUSIBLE_M` (None
+    inside): the file, the column, the typical value (``how``: which statistic) and what was
+    expected, and the unit (mm, um) that puts it in the range, the likelier first (nearer
+    :data:`ROUGHNESS_TYPICAL_M` on a log scale). ``typical_m`` [m]."""
+    lo, hi = ROUGHNESS_PLAUSIBLE_M
+    if lo <= typical_m <= hi:
+        return None
+    units = [(name, f) for name, f in (("mm", 1e-3), ("um", 1e-6)) if lo <= typical_m * f <= hi]
+    units.sort(key=lambda u: abs(np.log10(typical_m * u[1] / ROUGHNESS_TYPICAL_M)))
+    guess = " or ".join(f"{name} (x {_power(f)})" for name, f in units)
+    return (
+        f"{file}: roughness_m: {how} {typical_m:.3g} m; rail roughness is "
+        f"{_power(lo)} to {_power(hi)} m (SI metres: microns to a fraction of a millimetre)"
+        + (f": is it in {guess}?" if guess else "")
+    )
+
+
+def _power(x: float) -> str:
+    """``1e-7``, not ``1e-07``."""
+    mantissa, _, exponent = f"{x:.0e}".partition("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def spacing_unit_slip(file: str, dx: float) -> str | None:
+    """The warning for a record sampled :data:`SPACING_SLIP_M` apart or more (likely mm). [m]"""
+    if dx < SPACING_SLIP_M:
+        return None
+    return (
+        f"{file}: distance_m: sample spacing {dx:.3g} m; a roughness record is sampled every "
+        "few mm: is distance_m in mm (x 1e-3)?"
+    )
+
+
+def detrended_rms(distance_m: np.ndarray, roughness_m: np.ndarray) -> float:
+    """The RMS of a record about its least-squares straight line (an offset and a slope of
+    the trolley's reference removed). [m]"""
+    x = np.asarray(distance_m, dtype=float)
+    y = np.asarray(roughness_m, dtype=float)
+    if y.size < 3 or np.ptp(x) == 0.0:
+        return float(np.sqrt(np.mean((y - np.mean(y)) ** 2))) if y.size else 0.0
+    slope, offset = np.polyfit(x - x.mean(), y, 1)
+    return float(np.sqrt(np.mean((y - offset - slope * (x - x.mean())) ** 2)))
+
+
+def record_unit_slips(file: str, distance_m: np.ndarray, roughness_m: np.ndarray) -> list[str]:
+    """Likely unit slips of a roughness record read by another command than diagnose (``dvatool
+    scale``): its roughness by :func:`detrended_rms` (the whole record: a long-wave undulation
+    counts here), its mean spacing. One line each, naming the file and column."""
+    x = np.asarray(distance_m, dtype=float)
+    out = [roughness_unit_slip(file, detrended_rms(x, roughness_m), "RMS (straight line removed)")]
+    if x.size > 1:
+        out.append(spacing_unit_slip(file, float((x[-1] - x[0]) / (x.size - 1))))
+    return [line for line in out if line]
+
+
+def spectrum_unit_slips(file: str, wavelength_m: np.ndarray, level_db: np.ndarray) -> list[str]:
+    """Likely unit slips of a band spectrum: wavelengths beyond 5 m (mm?), a largest level
+    beyond +-60 dB re 1 um (another reference?). One line each, naming the file and column."""
+    slips = []
+    if np.max(wavelength_m) > 5.0:
+        slips.append(
+            f"{file}: wavelength_m: up to {np.max(wavelength_m):.4g} m; a roughness "
+            "spectrum spans about 1 mm to 1 m: is it in mm (x 1e-3)?"
+        )
+    if np.max(level_db) > 60.0 or np.max(level_db) < -60.0:
+        slips.append(
+            f"{file}: level_db: largest {np.max(level_db):.3g} dB; levels are "
+            "dB re 1 um (corrugation: about -20 to +40 dB): is another reference used?"
+        )
+    return slips
+
+
 def _record_plausibility(file: str, dx: float, rms: float) -> tuple[list[str], list[str]]:
-    """(likely unit slips, other warnings) of a record's spacing [m] and RMS [m]."""
+    """(likely unit slips, other warnings) of a record's spacing [m] and RMS [m] at the
+    searched wavelengths. Above the plausible roughness is a slip (``--strict``: an error);
+    below it only a warning (a freshly ground rail may come close)."""
     slips, notes = [], []
-    if rms > 1e-3:
-        unit = "um (x 1e-6)" if rms >= 1.0 else "mm (x 1e-3)"
-        slips.append(
-            f"--roughness {file}: roughness_m: RMS {rms:.3g} m at the searched wavelengths; "
-            f"rail roughness there is microns to a fraction of a millimetre (< 1e-3 m): is it "
-            f"in {unit}?"
-        )
-    if dx >= 0.5:
-        slips.append(
-            f"--roughness {file}: distance_m: sample spacing {dx:.3g} m; a roughness record is "
-            "sampled every few mm: is distance_m in mm (x 1e-3)?"
-        )
-    elif dx > 0.02:
+    rough = roughness_unit_slip(f"--roughness {file}", rms, "RMS at the searched wavelengths")
+    if rough and rms > ROUGHNESS_PLAUSIBLE_M[1]:
+        slips.append(rough)
+    elif rough:
+        notes.append(rough)
+    spacing = spacing_unit_slip(f"--roughness {file}", dx)
+    if spacing:
+        slips.append(spacing)
+    if dx < SPACING_SLIP_M and dx > 0.02:
         notes.append(
             f"--roughness {file}: distance_m: sample spacing {dx:.3g} m resolves wavelengths of "
             f"{NYQUIST_MARGIN * dx:.3g} m and longer only (corrugation: 0.02-0.5 m)"
@@ -553,17 +629,7 @@ def band_spectrum(
             "each peak's resolution is taken as "
             "half the median band"
         )
-    slips = []
-    if np.max(wavelength_m) > 5.0:
-        slips.append(
-            f"--roughness {file}: wavelength_m: up to {np.max(wavelength_m):.4g} m; a roughness "
-            "spectrum spans about 1 mm to 1 m: is it in mm (x 1e-3)?"
-        )
-    if np.max(level_db) > 60.0 or np.max(level_db) < -60.0:
-        slips.append(
-            f"--roughness {file}: level_db: largest {np.max(level_db):.3g} dB; levels are "
-            "dB re 1 um (corrugation: about -20 to +40 dB): is another reference used?"
-        )
+    slips = spectrum_unit_slips(f"--roughness {file}", wavelength_m, level_db)
     peaks: list[RoughnessPeak] = []
     n = level_db.size
     for i in range(1, n - 1):

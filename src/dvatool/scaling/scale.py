@@ -234,7 +234,14 @@ def scale_result_document(
     return scaled
 
 
-def scale_csv_text(text: str, factor: float, *, file: str = "<csv>", source: str = "") -> str:
+def scale_csv_text(
+    text: str,
+    factor: float,
+    *,
+    file: str = "<csv>",
+    source: str = "",
+    warnings: list[str] | None = None,
+) -> str:
     """A CSV table with a header row scaled column by column: ``receptance.csv`` of ``dvatool
     design --out``, or a roughness file of ``dvatool diagnose --roughness`` (a record
     ``distance_m, roughness_m``: both lengths, x e; a band spectrum ``wavelength_m, level_db``:
@@ -242,7 +249,9 @@ def scale_csv_text(text: str, factor: float, *, file: str = "<csv>", source: str
 
     Lines starting with ``#`` are dropped and replaced by one provenance comment line. Columns
     of text are copied; a numeric column without a rule is an error. Column names are matched
-    as the readers match them (case and surrounding blanks ignored).
+    as the readers match them (case and surrounding blanks ignored). ``warnings``: a list that
+    gets the likely unit slips of a roughness record (its roughness in mm or um, its distance
+    in mm: :func:`dvatool.diagnose.roughness.record_unit_slips`), one line each.
     """
     from dvatool.io.csvtext import delimiter_problem
 
@@ -303,7 +312,30 @@ def scale_csv_text(text: str, factor: float, *, file: str = "<csv>", source: str
         writer.writerow(cells)
     if problems:
         raise ConfigError(file, problems)
+    if warnings is not None:
+        warnings += _roughness_slips(file, header, body)
     return f"# {provenance_text(source or file, e)}\n" + out.getvalue()
+
+
+def _roughness_slips(file: str, header: list[str], body: list[list[str]]) -> list[str]:
+    """The likely unit slips of a roughness file's columns (a record, or a band spectrum), by
+    the checks ``dvatool diagnose --roughness`` makes (:mod:`dvatool.diagnose.roughness`)."""
+    import numpy as np
+
+    from dvatool.diagnose.roughness import FORMS, record_unit_slips, spectrum_unit_slips
+
+    names = [name.strip().lower() for name in header]
+    for form, columns in FORMS.items():
+        if not set(columns) <= set(names):
+            continue
+        i, j = (names.index(c) for c in columns)
+        both = [(float(r[i]), float(r[j])) for r in body if r[i].strip() and r[j].strip()]
+        if not both:
+            return []
+        x, y = np.array(both).T
+        check = record_unit_slips if form == "record" else spectrum_unit_slips
+        return check(file, x, y)
+    return []
 
 
 def provenance_text(source: str, factor: float) -> str:
@@ -333,8 +365,9 @@ def _read_text(path: Path) -> str:
         ) from None
 
 
-def scaled_text(file: Path, factor: float) -> tuple[str, str]:
-    """The scaled file's text and what was scaled (for the message). Raises ConfigError."""
+def scaled_text(file: Path, factor: float, *, warnings: list[str] | None = None) -> tuple[str, str]:
+    """The scaled file's text and what was scaled (for the message). Raises ConfigError.
+    ``warnings`` gets what looks wrong in a file that scales (:func:`scale_csv_text`)."""
     kind = KINDS.get(file.suffix.lower())
     name = str(file)
     if kind == "input":
@@ -358,7 +391,7 @@ def scaled_text(file: Path, factor: float) -> tuple[str, str]:
         text = to_json(scaled)
         table = TABLE.scope("json")
     elif kind == "receptance":
-        text = scale_csv_text(_read_text(file), factor, file=name)
+        text = scale_csv_text(_read_text(file), factor, file=name, warnings=warnings)
         return text, f"{text.count(chr(10)) - 2} rows"
     else:
         raise ConfigError(
