@@ -21,7 +21,13 @@ LONG = (
 )
 
 
-def record(i: int, *, fail: bool = False, error: bool = False) -> dict:
+SKIPPED = (
+    "min_yield: not evaluated: the figure yield was not computed (it comes from the "
+    "sensitivity (Monte Carlo) analysis, which did not run here)"
+)
+
+
+def record(i: int, *, fail: bool = False, error: bool = False, skip: bool = False) -> dict:
     figures: dict[str, float | str] = {
         "attenuation_db[1]": 22.8776702 - i,
         "attenuation_db[2]": 17.59731173,
@@ -42,6 +48,8 @@ def record(i: int, *, fail: bool = False, error: bool = False) -> dict:
             "message": LONG,
         },
     ]
+    if skip:
+        criteria.append({"name": "min_yield", "status": "not_evaluated", "message": SKIPPED})
     return {
         "config": f"a_rather_long_config_name_{i:02d}",
         "file": f"configs/a_rather_long_config_name_{i:02d}.toml",
@@ -60,7 +68,7 @@ def record(i: int, *, fail: bool = False, error: bool = False) -> dict:
 
 @pytest.fixture
 def batch() -> BatchResult:
-    records = [record(i, fail=i % 3 == 1, error=i == 5) for i in range(12)]
+    records = [record(i, fail=i % 3 == 1, error=i == 5, skip=i in (4, 6)) for i in range(12)]
     return BatchResult(records=records, not_run=[])
 
 
@@ -83,13 +91,19 @@ def test_the_table_fits_the_terminal(batch, width):
                 assert " ".join(f"{r['config']}: {c['message']}".split()) in flat
         for e in r["errors"]:
             assert f"{r['config']}: {e}" in flat
+    assert "│ a_rather_long_config_name_04 │ fail   │ 1 of 3 " in text
+    assert f"Criteria not evaluated: a_rather_long_config_name_04: {SKIPPED}" in flat
+    assert f"a_rather_long_config_name_06: {SKIPPED}" in flat
 
 
 def test_no_problem_said_so(batch):
     good = BatchResult(records=[r for r in batch.records if r["status"] == "pass"], not_run=[])
     table = summary_table(good)
     assert table.notes[0] == "No failed criterion, no error."
-    assert [row["criteria"] for row in table.rows] == ["2 pass"] * len(good.records)
+    assert [row["criteria"] for row in table.rows] == [
+        f"2 of {len(r['criteria'])}" for r in good.records
+    ]
+    assert table.notes[1] == "Criteria not evaluated:"  # record 6: its min_yield
 
 
 def test_csv_and_json_keep_every_figure(batch):

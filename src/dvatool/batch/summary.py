@@ -25,7 +25,6 @@ Status = Literal["pass", "fail", "error"]
 EXIT_CODES = {"pass": 0, "fail": 1, "error": 2}
 EXIT_INTERRUPTED = 130
 FLOAT_DIGITS = 10
-CRITERION_STATUSES = ("pass", "fail", "not_evaluated")
 
 
 def rounded(value: float | str) -> float | str:
@@ -149,22 +148,29 @@ def summary_rows(result: BatchResult) -> tuple[list[str], list[list[str]]]:
 
 
 def summary_table(result: BatchResult) -> Any:
-    """The terminal's summary, narrow whatever the batch: per config its status, its criteria
-    counts and its key figure (the design's attenuation per mode [dB]); below the table one
-    line per failed criterion or error, which the terminal wraps. Every figure of every
-    config is in summary.json / summary.csv (``-f json`` / ``-f csv``)."""
+    """The terminal's summary, narrow whatever the batch: per config its status, how many of
+    its criteria passed and its key figure (the design's attenuation per mode [dB]); below the
+    table one line per failed criterion or error, then per criterion not evaluated, which the
+    terminal wraps. Every figure of every config is in summary.json / summary.csv (``-f json``
+    / ``-f csv``)."""
     from dvatool.io.render import Column, Table
 
-    rows, problems = [], []
+    rows, problems, skipped = [], [], []
     for r in result.records:
-        counts = {s: sum(c["status"] == s for c in r["criteria"]) for s in CRITERION_STATUSES}
-        shown = ", ".join(f"{n} {s.replace('_', ' ')}" for s, n in counts.items() if n)
+        passed = sum(c["status"] == "pass" for c in r["criteria"])
+        shown = f"{passed} of {len(r['criteria'])}" if r["criteria"] else ""
         problems += [f"{r['config']}: {e}" for e in r["errors"]]
         problems += [
             f"{r['config']}: {c['message']}"
             for c in r["criteria"]
             if c["status"] == "fail" or (result.strict and c["status"] == "not_evaluated")
         ]  # --strict: a criterion not evaluated fails the config; say which (as JUnit does)
+        if not result.strict:
+            skipped += [
+                f"{r['config']}: {c['message']}"
+                for c in r["criteria"]
+                if c["status"] == "not_evaluated"
+            ]
         rows.append(
             {
                 "config": r["config"],
@@ -180,15 +186,16 @@ def summary_table(result: BatchResult) -> Any:
     columns = [
         Column("config", "config", "s"),
         Column("status", "status", "s"),
-        Column("criteria", "criteria", "s"),
+        Column("criteria", "criteria passed", "s"),
         Column("attenuation", "attenuation [dB] by mode", "s"),
     ]
     c = result.counts
     title = f"Batch summary: {c['total']} config(s), {c['pass']} pass, {c['fail']} fail, " + (
         f"{c['error']} error" + (f", {c['not_run']} not run" if c["not_run"] else "")
     )
-    notes = [f"{'Failed criteria and errors' if problems else 'No failed criterion, no error'}:"]
-    notes = [*notes, *problems] if problems else [notes[0][:-1] + "."]
+    notes = ["Failed criteria and errors:", *problems] if problems else []
+    notes = notes or ["No failed criterion, no error."]
+    notes += ["Criteria not evaluated:", *skipped] if skipped else []
     notes.append(
         "attenuation: the design's, at the worst response station (attenuation_db[mode]). "
         "Every figure of every config: summary.json and summary.csv (--out), or -f json / -f csv."
