@@ -92,17 +92,7 @@ def plot_receptance(
 
         draw_measurements(axes, [m.band_hz for m in result.modes], measurements)
     for mode in result.modes:
-        ax.axvline(mode.frequency_hz, color="tab:blue", lw=0.8, ls="--", alpha=0.6)
-        ax.annotate(
-            f"mode {mode.mode}\n{mode.frequency_hz:.1f} Hz",
-            (mode.frequency_hz, 1.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(4, -4),
-            textcoords="offset points",
-            va="top",
-            fontsize=8,
-            color="tab:blue",
-        )
+        _label_mode(ax, mode)
     for a in axes:
         plain_log_ticks(a)
         a.set_xlabel("frequency [Hz]")
@@ -140,27 +130,37 @@ def _mark_untreated(ax: Any, result: DesignResult, station: str, f: np.ndarray) 
     for mode in result.untreated:
         if mode.station != station or not f[0] <= mode.frequency_hz <= f[-1]:
             continue
-        ax.axvline(mode.frequency_hz, color="tab:blue", lw=0.8, ls="--", alpha=0.6)
-        ax.annotate(
-            f"mode {mode.mode}\n{mode.frequency_hz:.1f} Hz",
-            (mode.frequency_hz, 1.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(4, -4),
-            textcoords="offset points",
-            va="top",
-            fontsize=8,
-            color="tab:blue",
-        )
+        _label_mode(ax, mode)
         if np.isfinite(mode.peak_without) and not mode.peak_without_at_edge:
-            ax.plot(
-                mode.peak_frequency_without_hz,
-                db(np.array(mode.peak_without)),
-                "v",
-                color="0.25",
-                ms=6,
-                label=label,
-            )
+            _mark_peak_without(ax, mode, label)
             label = "_nolegend_"
+
+
+def _label_mode(ax: Any, mode: ModeAttenuation) -> None:
+    """A mode's natural frequency: a dashed line and its number and frequency at the top."""
+    ax.axvline(mode.frequency_hz, color="tab:blue", lw=0.8, ls="--", alpha=0.6)
+    ax.annotate(
+        f"mode {mode.mode}\n{mode.frequency_hz:.1f} Hz",
+        (mode.frequency_hz, 1.0),
+        xycoords=("data", "axes fraction"),
+        xytext=(4, -4),
+        textcoords="offset points",
+        va="top",
+        fontsize=8,
+        color="tab:blue",
+    )
+
+
+def _mark_peak_without(ax: Any, mode: ModeAttenuation, label: str = "peak without") -> None:
+    """The resonance peak without absorbers of ``mode`` (a triangle)."""
+    ax.plot(
+        mode.peak_frequency_without_hz,
+        db(np.array(mode.peak_without)),
+        "v",
+        color="0.25",
+        ms=6,
+        label=label,
+    )
 
 
 def _attenuation_text(mode: ModeAttenuation) -> str:
@@ -178,14 +178,7 @@ def _mark_peaks(ax: Any, mode: ModeAttenuation, shown: str) -> None:
     if mode.station not in ("", shown):
         return
     if np.isfinite(mode.peak_without):
-        ax.plot(
-            mode.peak_frequency_without_hz,
-            db(np.array(mode.peak_without)),
-            "v",
-            color="0.25",
-            ms=6,
-            label="peak without",
-        )
+        _mark_peak_without(ax, mode)
     ax.plot(
         mode.peak_frequency_with_hz,
         db(np.array(mode.peak_with)),

@@ -71,10 +71,9 @@ UNTREATED_COLUMNS = [
 ]
 
 
-def mode_record(m: ModeAttenuation) -> dict[str, Any]:
-    """The JSON/table record of one mode at one response station (SI, Hz, dB): resonance
-    peaks, their attenuation, the band maxima and theirs (physics.md §2)."""
-    rec: dict[str, Any] = {
+def _mode_without(m: ModeAttenuation) -> dict[str, Any]:
+    """A mode's record without absorbers (SI, Hz): the first keys of every mode record."""
+    return {
         "index": m.mode,
         "station": m.station,
         "frequency_hz": m.frequency_hz,
@@ -82,16 +81,26 @@ def mode_record(m: ModeAttenuation) -> dict[str, Any]:
         "band_hz": list(m.band_hz),
         "peak_without": m.peak_without,  # inf (JSON null) for an undamped mode
         "peak_frequency_without_hz": m.peak_frequency_without_hz,
-        "peak_with": m.peak_with,
-        "peak_frequency_with_hz": m.peak_frequency_with_hz,
-        "peak_with_at_edge": m.peak_with_at_edge,
-        "attenuation_db": m.attenuation_db,
-        "band_max_without": m.band_max_without,
-        "band_max_frequency_without_hz": m.band_max_frequency_without_hz,
-        "band_max_with": m.band_max_with,
-        "band_max_frequency_with_hz": m.band_max_frequency_with_hz,
-        "band_max_attenuation_db": m.band_max_attenuation_db,
     }
+
+
+def mode_record(m: ModeAttenuation) -> dict[str, Any]:
+    """The JSON/table record of one mode at one response station (SI, Hz, dB): resonance
+    peaks, their attenuation, the band maxima and theirs (physics.md §2)."""
+    rec = _mode_without(m)
+    rec.update(
+        {
+            "peak_with": m.peak_with,
+            "peak_frequency_with_hz": m.peak_frequency_with_hz,
+            "peak_with_at_edge": m.peak_with_at_edge,
+            "attenuation_db": m.attenuation_db,
+            "band_max_without": m.band_max_without,
+            "band_max_frequency_without_hz": m.band_max_frequency_without_hz,
+            "band_max_with": m.band_max_with,
+            "band_max_frequency_with_hz": m.band_max_frequency_with_hz,
+            "band_max_attenuation_db": m.band_max_attenuation_db,
+        }
+    )
     if m.note:
         rec["attenuation_note"] = m.note
     return rec
@@ -100,18 +109,10 @@ def mode_record(m: ModeAttenuation) -> dict[str, Any]:
 def untreated_record(m: ModeAttenuation) -> dict[str, Any]:
     """The JSON/table record of one torsion mode at one response station without absorbers
     (SI, Hz, dB re 1 m/N): its band and resonance peak (physics.md §2)."""
-    peak = m.peak_without  # inf (JSON null) for an undamped mode
-    rec: dict[str, Any] = {
-        "index": m.mode,
-        "station": m.station,
-        "frequency_hz": m.frequency_hz,
-        "damping_ratio": m.damping_ratio,
-        "band_hz": list(m.band_hz),
-        "peak_without": peak,
-        "peak_frequency_without_hz": m.peak_frequency_without_hz,
-        "peak_without_db": 20.0 * float(np.log10(peak)) if 0.0 < peak < np.inf else None,
-        "peak_without_at_edge": m.peak_without_at_edge,
-    }
+    peak = m.peak_without
+    rec = _mode_without(m)
+    rec["peak_without_db"] = 20.0 * float(np.log10(peak)) if 0.0 < peak < np.inf else None
+    rec["peak_without_at_edge"] = m.peak_without_at_edge
     if m.damping_ratio == 0.0:
         rec["note"] = "undamped: the peak is unbounded"
     return rec
