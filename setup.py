@@ -1,9 +1,10 @@
 """The optional C extension of dvatool (everything else is in pyproject.toml).
 
-``dvatool.simulate._ckernel`` is the ETD2RK time loop of ``dvatool simulate`` in C. It is
-optional: where no C compiler is there, the install goes on without it and the loop runs under
-numba (a dependency), which costs a one-off compilation and ~0.5 s of start-up per run
-(README: Dependencies).
+``dvatool.simulate._ckernel`` is the ETD2RK time loop of ``dvatool simulate`` in C;
+``dvatool.design.optimise._cpeak`` the optimisers' peak objective and Nelder-Mead. Both are
+optional: where no C compiler is there, the install goes on without them; the loop then runs
+under numba (a dependency), which costs a one-off compilation and ~0.5 s of start-up per run,
+and the searches on numpy (several times slower; README: Dependencies).
 """
 
 import sys
@@ -20,6 +21,12 @@ setup(
             ["src/dvatool/simulate/_ckernel.c"],
             extra_compile_args=FLAGS,
             optional=True,
-        )
+        ),
+        Extension(
+            "dvatool.design.optimise._cpeak",
+            ["src/dvatool/design/optimise/_cpeak.c"],
+            extra_compile_args=FLAGS,
+            optional=True,
+        ),
     ]
 )

@@ -20,7 +20,7 @@ from typing import Literal
 import numpy as np
 
 from dvatool.design.absorber import Absorber, Optimisation, Robustness, worst_attenuation
-from dvatool.design.optimise import stack
+from dvatool.design.optimise import ckernel, stack
 from dvatool.design.optimise.problem import (
     OptimisationProblem,
     Params,
@@ -226,29 +226,34 @@ def minimise_search(
     message = ""
     value = None
     evaluations = 0
+    fatol = FATOL_PER_XATOL2 * xatol**2
+    ctx = ckernel.context(problem, targets, free)  # None: the numpy path
     for attempt in range(restarts + 1):
         scale = first_step if attempt == 0 else 0.1 * first_step
         simplex = np.vstack([z, z + np.diag(steps * scale)])
         simplex = np.clip(simplex, lows, highs)
-        nm = nelder_mead(
-            simplex,
-            lows,
-            highs,
-            xatol=xatol,
-            fatol=FATOL_PER_XATOL2 * xatol**2,
-            maxfev=500 * n,
-            speculate=speculate,
-        )
-        points = next(nm)
-        try:
-            if value is None:  # the start, evaluated with the first simplex
-                values = yield ask(np.vstack([z[None], points]))
-                value, evaluations = float(values[0]), 1
-                points = nm.send(values[1:])
-            while True:
-                points = nm.send((yield ask(points)))
-        except StopIteration as stop:
-            res: SimplexResult = stop.value
+        res: SimplexResult
+        if ctx is not None:  # the whole search in C, the same steps
+            if value is None:
+                value, evaluations = float(ckernel.objectives(ctx, z[None])[0]), 1
+            res = ckernel.nelder_mead(
+                ctx, simplex, lows, highs, xatol=xatol, fatol=fatol, maxfev=500 * n
+            )
+            problem.evaluations += res.nfev + (1 if attempt == 0 else 0)
+        else:
+            nm = nelder_mead(
+                simplex, lows, highs, xatol=xatol, fatol=fatol, maxfev=500 * n, speculate=speculate
+            )
+            points = next(nm)
+            try:
+                if value is None:  # the start, evaluated with the first simplex
+                    values = yield ask(np.vstack([z[None], points]))
+                    value, evaluations = float(values[0]), 1
+                    points = nm.send(values[1:])
+                while True:
+                    points = nm.send((yield ask(points)))
+            except StopIteration as stop:
+                res = stop.value
         evaluations += res.nfev
         moved = float(np.max(np.abs(res.x - z))) if attempt else np.inf
         if res.fun <= value:
