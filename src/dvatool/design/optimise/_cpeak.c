@@ -33,7 +33,7 @@
 
 #define REFINE_STEPS 3
 #define CANDIDATES 3
-#define MAX_ABS 8
+#define MAX_ABS 2
 #define MAX_FREE 64
 
 typedef struct {
@@ -237,8 +237,8 @@ static int open_ctx(PyObject *tuple, Ctx *c)
             return -1;
         }
     }
-    /* one or two absorbers: R's products that do not depend on the design, per grid point */
-    if (A <= 2) {
+    /* R's products that do not depend on the design, per grid point */
+    {
         int per = A == 1 ? 1 : 4;
         c->pre = PyMem_RawMalloc(sizeof(cplx) * (size_t)(per * n_h * N));
         if (c->pre == NULL) {
@@ -268,8 +268,9 @@ static int open_ctx(PyObject *tuple, Ctx *c)
 /* Receptance                                                                                */
 /* ---------------------------------------------------------------------------------------- */
 
-/* r = rr - u^T (diag(comp) + dd)^-1 v: the 1 and 2 absorber forms of stack._woodbury written
-   out as there, Gaussian elimination with partial pivoting (LAPACK's zgesv) beyond */
+/* r = rr - u^T (diag(comp) + dd)^-1 v: the one and two absorber forms of stack._woodbury,
+   written out as there (more absorbers take the numpy path, whose solve is LAPACK's: a search
+   of three absorbers on a joint ridge follows round-off, so the two would part) */
 static cplx woodbury(int A, cplx rr, const cplx *u, const cplx *v, const cplx *dd,
                      const cplx *comp)
 {
@@ -283,50 +284,7 @@ static cplx woodbury(int A, cplx rr, const cplx *u, const cplx *v, const cplx *d
         cplx t1 = cmul(u[1], csub(cmul(a, v[1]), cmul(cc, v[0])));
         return csub(rr, cdiv(cadd(t0, t1), det));
     }
-    cplx m[MAX_ABS][MAX_ABS], y[MAX_ABS];
-    for (int i = 0; i < A; i++) {
-        for (int j = 0; j < A; j++)
-            m[i][j] = dd[i * A + j];
-        m[i][i] = cadd(m[i][i], comp[i]);
-        y[i] = v[i];
-    }
-    for (int col = 0; col < A; col++) {
-        int piv = col;
-        double best = fabs(m[col][col].re) + fabs(m[col][col].im);
-        for (int i = col + 1; i < A; i++) {
-            double s = fabs(m[i][col].re) + fabs(m[i][col].im);
-            if (s > best) {
-                best = s;
-                piv = i;
-            }
-        }
-        if (piv != col) {
-            for (int j = 0; j < A; j++) {
-                cplx t = m[col][j];
-                m[col][j] = m[piv][j];
-                m[piv][j] = t;
-            }
-            cplx t = y[col];
-            y[col] = y[piv];
-            y[piv] = t;
-        }
-        for (int i = col + 1; i < A; i++) {
-            cplx f = cdiv(m[i][col], m[col][col]);
-            for (int j = col + 1; j < A; j++)
-                m[i][j] = csub(m[i][j], cmul(f, m[col][j]));
-            y[i] = csub(y[i], cmul(f, y[col]));
-        }
-    }
-    for (int i = A - 1; i >= 0; i--) {
-        cplx s = y[i];
-        for (int j = i + 1; j < A; j++)
-            s = csub(s, cmul(m[i][j], y[j]));
-        y[i] = cdiv(s, m[i][i]);
-    }
-    cplx s = cx(0.0, 0.0);
-    for (int i = 0; i < A; i++)
-        s = cadd(s, cmul(u[i], y[i]));
-    return csub(rr, s);
+    return cx(NAN, NAN); /* open_ctx admits one or two absorbers */
 }
 
 /* kappa = k (1 + j eta) + j omega c as numpy forms it */
@@ -370,47 +328,40 @@ static double grid_magnitude(const Ctx *c, int h, Py_ssize_t g, const double *k,
                     d_1 = dd11 kappa_1 + alpha_1, P = kappa_0 kappa_1,
                     det = a_0 d_1 - dd01 dd10 P,
                     num = u0 v0 kappa_0 d_1 + u1 v1 kappa_1 a_0 - (u0 dd01 v1 + u1 dd10 v0) P
-   (the same R as grid_magnitude's to round-off); the Woodbury solve beyond */
+   (the same R as grid_magnitude's to round-off) */
 static double grid_square(const Ctx *c, int h, Py_ssize_t g, const double *k,
                           const double *cc, const double *eta)
 {
     int A = c->A;
     Py_ssize_t N = c->N, n_h = c->n_h;
-    double re, im;
-    if (A <= 2) {
-        double w = c->omega[g];
-        cplx rr = c->rr[h * N + g];
-        cplx k0 = kappa_of(k[0], eta[0], cc[0], w);
-        double m0 = c->inv_mass[g];
-        cplx al0 = cx(1.0 - m0 * k0.re, -m0 * k0.im);
-        cplx d00 = c->dd[h * N + g];
-        cplx a0 = cadd(cmul(d00, k0), al0);
-        cplx top, den;
-        if (A == 1) {
-            const cplx *q = c->pre + (h * N + g);
-            den = a0;
-            top = csub(cmul(rr, den), cmul(q[0], k0));
-        } else {
-            const cplx *q = c->pre + (h * N + g) * 4;
-            cplx k1 = kappa_of(k[1], eta[1], cc[1], w);
-            double m1 = c->inv_mass[N + g];
-            cplx al1 = cx(1.0 - m1 * k1.re, -m1 * k1.im);
-            cplx d11 = c->dd[(3 * n_h + h) * N + g];
-            cplx d1 = cadd(cmul(d11, k1), al1);
-            cplx P = cmul(k0, k1);
-            den = csub(cmul(a0, d1), cmul(q[3], P));
-            cplx num = cadd(cmul(q[0], cmul(k0, d1)), cmul(q[1], cmul(k1, a0)));
-            num = csub(num, cmul(q[2], P));
-            top = csub(cmul(rr, den), num);
-        }
-        double t2 = top.re * top.re + top.im * top.im;
-        double d2 = den.re * den.re + den.im * den.im;
-        return c->r2 * c->r2 * (t2 / d2);
+    double w = c->omega[g];
+    cplx rr = c->rr[h * N + g];
+    cplx k0 = kappa_of(k[0], eta[0], cc[0], w);
+    double m0 = c->inv_mass[g];
+    cplx al0 = cx(1.0 - m0 * k0.re, -m0 * k0.im);
+    cplx d00 = c->dd[h * N + g];
+    cplx a0 = cadd(cmul(d00, k0), al0);
+    cplx top, den;
+    if (A == 1) {
+        const cplx *q = c->pre + (h * N + g);
+        den = a0;
+        top = csub(cmul(rr, den), cmul(q[0], k0));
+    } else {
+        const cplx *q = c->pre + (h * N + g) * 4;
+        cplx k1 = kappa_of(k[1], eta[1], cc[1], w);
+        double m1 = c->inv_mass[N + g];
+        cplx al1 = cx(1.0 - m1 * k1.re, -m1 * k1.im);
+        cplx d11 = c->dd[(3 * n_h + h) * N + g];
+        cplx d1 = cadd(cmul(d11, k1), al1);
+        cplx P = cmul(k0, k1);
+        den = csub(cmul(a0, d1), cmul(q[3], P));
+        cplx num = cadd(cmul(q[0], cmul(k0, d1)), cmul(q[1], cmul(k1, a0)));
+        num = csub(num, cmul(q[2], P));
+        top = csub(cmul(rr, den), num);
     }
-    cplx r = grid_receptance(c, h, g, k, cc, eta);
-    re = c->r2 * r.re;
-    im = c->r2 * r.im;
-    return re * re + im * im;
+    double t2 = top.re * top.re + top.im * top.im;
+    double d2 = den.re * den.re + den.im * den.im;
+    return c->r2 * c->r2 * (t2 / d2);
 }
 
 /* |R| of host h at log omega x: the modal sum of its own station pairs, then Woodbury */

@@ -7,11 +7,16 @@ measure of :func:`dvatool.design.optimise.stack.measures`, physics.md §2) and r
 Nelder-Mead of :func:`dvatool.design.optimise.simplex.nelder_mead` on it, step for step, in
 one call: a search costs its evaluations' arithmetic, not a numpy call per step (issue 29:
 ``design`` optimised, ``place``). It covers the searches of absorbers without
-frequency-dependent springs on peak targets (H-infinity, robust or not, any response
-stations, one to :data:`MAX_ABSORBERS` absorbers); the others, and every search where the
-module is not built, take the numpy path. The two agree to round-off (complex division is
-numpy's, Smith's algorithm; tests/identities/test_optimise_ckernel.py), so a search's path may
-differ between them only where two of its values tie to round-off.
+frequency-dependent springs on peak targets on the same hosts (H-infinity, robust or not, any
+response stations) with one or two absorbers installed; the others, and every search where
+the module is not built, take the numpy path. The two agree to round-off (complex division is
+numpy's, Smith's algorithm; the Woodbury forms written out as in
+:mod:`~dvatool.design.optimise.stack`), and the searches are the same, step for step, designs
+equal to the bit on the shipped configs and a generated family
+(tests/identities/test_optimise_ckernel.py). Three or more absorbers stay on numpy: their
+Woodbury form is a LAPACK solve whose round-off C does not reproduce, and a joint search of
+three absorbers can follow round-off to another ridge (0.003-0.9 dB apart on 3 of 14
+generated three-absorber wheelsets when C solved them).
 
 :data:`ENABLED` False switches the C path off (the benchmarks' and tests' baseline).
 """
@@ -35,7 +40,7 @@ if TYPE_CHECKING:
 
 AVAILABLE = _cpeak is not None
 ENABLED = True  # False: every search takes the numpy path
-MAX_ABSORBERS = 8  # the C Woodbury solve's limit
+MAX_ABSORBERS = 2  # more: the numpy path (module docstring)
 MAX_TARGETS = 64
 MAX_FREE = 64
 
