@@ -1,11 +1,13 @@
 """Benchmark: ``dvatool place`` and ``dvatool design`` on the optimised bench, in one run.
 
 Ours: ``dvatool place configs/ltn_inrets_bench_optimised.toml -f json`` (6 distinct H-infinity
-designs: the candidate stations and every combination, their Nelder-Mead searches run in
-lock-step, each round's candidates of every search evaluated together). Baselines, in the same
+designs: the candidate stations and every combination; each Nelder-Mead search runs in C,
+:mod:`dvatool.design.optimise.ckernel`, where the extension is built). Baselines, in the same
 run: ``dvatool design`` of the same config (one design; the target is place <= 1.5 x design),
 ``dvatool design configs/ltn_inrets_bench.toml`` (equal peak; target: the optimised design
-<= 2 x equal peak), and the study with its designs run one after the other (``sequential``:
+<= 2 x equal peak), the same design and study on the numpy path (``ckernel.ENABLED`` False:
+the searches in lock-step, each round's candidates evaluated together; in process), and the
+study with its designs run one after the other (``sequential``:
 ``placement.study._design_together`` switched off).
 
 Two measures, both printed:
@@ -143,6 +145,43 @@ def main() -> None:
         args.repeat,
     )
     report("in process: the study and the designs alone", inner, names)
+
+    from dvatool.design.optimise import ckernel
+
+    if ckernel.AVAILABLE:
+
+        def numpy_path(func: Callable[[], object]) -> Callable[[], object]:
+            def run() -> object:
+                ckernel.ENABLED = False
+                try:
+                    return func()
+                finally:
+                    ckernel.ENABLED = True
+
+            return run
+
+        labels = ("design, C searches", "design, numpy searches", "place, C searches")
+        labels = (*labels, "place, numpy searches")
+        paths = interleaved(
+            {
+                labels[0]: in_process(lambda: run_design(optimised)),
+                labels[1]: in_process(numpy_path(lambda: run_design(optimised))),
+                labels[2]: in_process(lambda: run_placement(optimised)),
+                labels[3]: in_process(numpy_path(lambda: run_placement(optimised))),
+            },
+            args.repeat,
+        )
+        print(f"\nin process, the searches in C against numpy (median / best of {args.repeat})")
+        for label, (walls, cpus) in paths.items():
+            print(
+                f"  {label:<38} wall {statistics.median(walls):7.3f} / {min(walls):7.3f} s   "
+                f"CPU {statistics.median(cpus):7.3f} / {min(cpus):7.3f} s"
+            )
+        for a, b in ((labels[1], labels[0]), (labels[3], labels[2])):
+            ratio = statistics.median(paths[a][1]) / statistics.median(paths[b][1])
+            print(f"  {a} / C: {ratio:5.2f} x CPU")
+    else:
+        print("\nthe C searches are not built (no C compiler at install): numpy path only")
     if not args.skip_sequential:
         wall, cpu = once(["place", str(OPTIMISED), *json], SEQUENTIAL)
         p = e2e[names[2]]
