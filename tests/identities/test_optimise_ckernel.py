@@ -12,8 +12,9 @@ or two response stations; nominal and robust targets; joint or one by one):
   vertex to 1e-12 from the same simplex;
 - a whole optimisation (``optimise_absorbers``) gives the same designs (k_a, c_a to 1e-12
   relative), the same evaluation counts and the same figures (1e-9 dB) on either path;
+- a joint objective of a robust target (scaled hosts) beside a nominal one is the numpy one;
 - the searches C does not cover take the numpy path (no context): H2, a material spring, three
-  absorbers, targets on different hosts.
+  absorbers.
 """
 
 from __future__ import annotations
@@ -137,25 +138,41 @@ def test_objective_and_peaks_are_the_numpy_full_grid_measure(name):
     for sel in [[i] for i in chosen] + ([chosen] if len(chosen) > 1 else []):
         free = [s.free[i] for i in sel]
         targets = list({s.targets[i].mode: s.targets[i] for i in sel}.values())
-        if len({t.scales.tobytes() for t in targets}) != 1:
-            continue
-        ctx = ckernel.context(s.problem, targets, free)
-        assert ctx is not None
-        n = sum(f.size for f in free)
-        bound = np.log(4.0)  # the search's bounds (tuning x/÷4)
-        zs = np.vstack(
-            [np.zeros(n), rng.uniform(-bound, bound, (40, n)) * rng.uniform(0, 1, (40, 1))]
-        )
-        params = apply_batch(s.problem, free, zs)
-        st = s.problem.peak_stack(targets)
-        full = stack.measures(st, tuple(p[None] for p in params))
-        expected_peaks = np.stack([value[0] for value, _ in full], axis=1)  # (n_p, n_t, n_h)
-        np.testing.assert_allclose(ckernel.peaks(ctx, zs), expected_peaks, rtol=1e-12, atol=0)
-        expected = sum(
-            np.max(np.log(value[0] / t.reference), axis=-1)
-            for (value, _), t in zip(full, targets, strict=True)
-        )
-        np.testing.assert_allclose(ckernel.objectives(ctx, zs), expected, rtol=0, atol=1e-12)
+        _check_objective(s.problem, targets, free, rng)
+
+
+def _check_objective(problem, targets, free, rng):
+    """C's peaks and objective against the numpy full-grid measure, for sampled designs."""
+    ctx = ckernel.context(problem, targets, free)
+    assert ctx is not None
+    n = sum(f.size for f in free)
+    bound = np.log(4.0)  # the search's bounds (tuning x/÷4)
+    zs = np.vstack([np.zeros(n), rng.uniform(-bound, bound, (40, n)) * rng.uniform(0, 1, (40, 1))])
+    params = apply_batch(problem, free, zs)
+    full = [
+        stack.measures(problem.peak_stack([t]), tuple(p[None] for p in params)) for t in targets
+    ]
+    expected_peaks = [f[0][0][0] for f in full]  # each (n_p, n_h)
+    for ours, theirs in zip(ckernel.peaks(ctx, zs), expected_peaks, strict=True):
+        np.testing.assert_allclose(ours, theirs, rtol=1e-12, atol=0)
+    expected = sum(
+        np.max(np.log(value / t.reference), axis=-1)
+        for value, t in zip(expected_peaks, targets, strict=True)
+    )
+    np.testing.assert_allclose(ckernel.objectives(ctx, zs), expected, rtol=0, atol=1e-12)
+    numpy_objective = problem.objectives(targets, params)
+    np.testing.assert_allclose(ckernel.objectives(ctx, zs), numpy_objective, rtol=0, atol=1e-12)
+
+
+def test_a_robust_target_beside_a_nominal_one():
+    config = load_config(CONFIGS / "ltn_inrets_bench.toml")
+    model = build_model(config)
+    start, _ = design_absorbers(config, model)
+    goals = {0: Goal(frequency_scatter=0.05), 1: Goal()}
+    s = _start(model, start, ["wheel_left", "wheel_right"], goals, None)
+    targets = [s.targets[0], s.targets[1]]
+    assert targets[0].scales.size == 5 and targets[1].scales.size == 1
+    _check_objective(s.problem, targets, [s.free[0], s.free[1]], np.random.default_rng(3))
 
 
 @pytest.mark.parametrize("name", ["bench, two absorbers", "bench, robust", "generated 7"])
@@ -163,8 +180,6 @@ def test_nelder_mead_takes_the_numpy_steps(name):
     s = SEARCHES[name]()
     free = [s.free[i] for i in s.chosen]
     targets = list({s.targets[i].mode: s.targets[i] for i in s.chosen}.values())
-    if len({t.scales.tobytes() for t in targets}) != 1:
-        free, targets = free[:1], targets[:1]
     ctx = ckernel.context(s.problem, targets, free)
     bounds = np.array([b for f in free for b in f.bounds()])
     steps = np.array([x for f in free for x in f.steps()])
@@ -249,9 +264,6 @@ def test_searches_c_does_not_cover_take_the_numpy_path():
     assert ckernel.context(s.problem, targets, free) is not None
     h2 = replace(targets[0], criterion="h2")
     assert ckernel.context(s.problem, [h2], free[:1]) is None
-    robust = _bench(1, 0.05)
-    mixed = [next(iter(robust.targets.values())), targets[1]]
-    assert ckernel.context(s.problem, mixed, free) is None  # targets on different hosts
     problem = s.problem
     problem.fixed = [None, lambda w: w]  # a frequency-dependent spring installed
     try:

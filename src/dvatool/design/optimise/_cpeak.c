@@ -86,10 +86,10 @@ static inline double clampd(double x, double lo, double hi) { return nmin(nmax(x
 /* ---------------------------------------------------------------------------------------- */
 
 enum {
-    DIMS, OFFSETS, X, OMEGA, INV_MASS, RR, U, V, DD, INBAND, LO, HI, STEP, REFERENCE, WK2, JD,
+    DIMS, OFFSETS, HOSTS, X, OMEGA, INV_MASS, RR, U, V, DD, INBAND, LO, HI, STEP, REFERENCE, WK2, JD,
     WEIGHTS, INERTIA, K, C, ETA, FREE, N_CTX
 };
-static const char *CTX_NAMES[N_CTX] = {"dims", "offsets", "x", "omega", "inv_mass", "rr", "u",
+static const char *CTX_NAMES[N_CTX] = {"dims", "offsets", "hosts", "x", "omega", "inv_mass", "rr", "u",
                                        "v", "dd", "inband", "lo", "hi", "step", "reference",
                                        "wk2", "jd", "weights", "inertia", "k", "c", "eta",
                                        "free"};
@@ -99,15 +99,23 @@ typedef struct {
     int held;
 } Arr;
 
+#define MAX_TARGETS 64
+
+/* Target t: grid points offsets[t]..offsets[t+1] (x, omega, 1/(omega^2 J)); n_h[t] = n_r
+   n_s[t] hosts (station-major: host h is station h / n_s[t], scaled host h % n_s[t]) at
+   host_at[t] (band edges, references, peaks); its host-grid block (n_h[t], n_f) at cell[t] (the
+   Woodbury blocks, band masks); its scaled hosts' modes at scaled_at[t] */
 typedef struct {
-    int A, K, n_r, n_s, n_h, n_t, n_free, Q;
-    Py_ssize_t N;
+    int A, K, n_r, n_t, n_free, Q;
+    Py_ssize_t N, HG, H, S;
     double r2;
-    Py_ssize_t offsets[65];
+    Py_ssize_t offsets[MAX_TARGETS + 1], cell[MAX_TARGETS + 1], host_at[MAX_TARGETS + 1],
+        scaled_at[MAX_TARGETS + 1];
+    int n_s[MAX_TARGETS], n_h[MAX_TARGETS];
     const double *x, *omega, *inv_mass, *inband, *lo, *hi, *step, *reference, *wk2, *jd,
         *weights, *inertia, *k, *c, *eta, *free;
     const cplx *rr, *u, *v, *dd;
-    cplx *pre; /* design-independent products of the grid scan (grid_square), n_h x N x P */
+    cplx *pre; /* design-independent products of the grid scan (grid_square), per cell */
     Arr arr[N_CTX];
 } Ctx;
 
@@ -172,43 +180,51 @@ static int open_ctx(PyObject *tuple, Ctx *c)
         if (get_buffer(PyTuple_GET_ITEM(tuple, i), &c->arr[i], CTX_NAMES[i], 0) != 0)
             return -1;
 #define D(i) ((const double *)c->arr[i].view.buf)
-    if (check_len(c, DIMS, 7) != 0)
+    if (check_len(c, DIMS, 6) != 0)
         return -1;
     const double *d = D(DIMS);
     c->A = (int)d[0];
     c->K = (int)d[1];
     c->n_r = (int)d[2];
-    c->n_s = (int)d[3];
-    c->n_t = (int)d[4];
-    c->n_free = (int)d[5];
-    c->r2 = d[6];
-    c->n_h = c->n_r * c->n_s;
+    c->n_t = (int)d[3];
+    c->n_free = (int)d[4];
+    c->r2 = d[5];
     c->Q = 1 + c->A + c->A * c->A;
-    if (c->A < 1 || c->A > MAX_ABS || c->K < 1 || c->n_h < 1 || c->n_t < 1 || c->n_t > 64
-        || c->n_free < 1 || c->n_free > MAX_FREE) {
+    if (c->A < 1 || c->A > MAX_ABS || c->K < 1 || c->n_r < 1 || c->n_t < 1
+        || c->n_t > MAX_TARGETS || c->n_free < 1 || c->n_free > MAX_FREE) {
         PyErr_SetString(PyExc_ValueError, "context: dimensions out of range");
         return -1;
     }
-    if (check_len(c, OFFSETS, c->n_t + 1) != 0)
+    int A = c->A, n_t = c->n_t;
+    if (check_len(c, OFFSETS, n_t + 1) != 0 || check_len(c, HOSTS, n_t) != 0)
         return -1;
-    for (int t = 0; t <= c->n_t; t++)
+    c->cell[0] = c->host_at[0] = c->scaled_at[0] = 0;
+    for (int t = 0; t <= n_t; t++)
         c->offsets[t] = (Py_ssize_t)D(OFFSETS)[t];
-    Py_ssize_t N = c->N = c->offsets[c->n_t];
-    int A = c->A, n_h = c->n_h, n_t = c->n_t;
-    Py_ssize_t want[N_CTX] = {7,           n_t + 1,        N,      N,      (Py_ssize_t)A * N,
-                              2 * n_h * N, 2 * A * n_h * N, 2 * A * n_h * N,
-                              2 * (Py_ssize_t)A * A * n_h * N,
-                              n_h * N,     n_t * n_h,      n_t * n_h, n_t, n_t * n_h,
-                              c->n_s * c->K, c->n_s * c->K, (Py_ssize_t)c->n_r * c->K * c->Q,
-                              A,           A,              A,      A,      3 * c->n_free};
+    for (int t = 0; t < n_t; t++) {
+        c->n_s[t] = (int)D(HOSTS)[t];
+        c->n_h[t] = c->n_r * c->n_s[t];
+        Py_ssize_t n_f = c->offsets[t + 1] - c->offsets[t];
+        if (c->n_s[t] < 1 || n_f < 3) {
+            PyErr_SetString(PyExc_ValueError, "context: a target without hosts or grid");
+            return -1;
+        }
+        c->cell[t + 1] = c->cell[t] + c->n_h[t] * n_f;
+        c->host_at[t + 1] = c->host_at[t] + c->n_h[t];
+        c->scaled_at[t + 1] = c->scaled_at[t] + c->n_s[t];
+    }
+    Py_ssize_t N = c->N = c->offsets[n_t], HG = c->HG = c->cell[n_t];
+    Py_ssize_t H = c->H = c->host_at[n_t], S = c->S = c->scaled_at[n_t];
+    Py_ssize_t want[N_CTX] = {6,       n_t + 1, n_t,           N,
+                              N,       A * N,   2 * HG,        2 * A * HG,
+                              2 * A * HG,       2 * A * A * HG, HG,
+                              H,       H,       n_t,           H,
+                              S * c->K, S * c->K, (Py_ssize_t)c->n_r * c->K * c->Q,
+                              A,       A,       A,             A,
+                              3 * c->n_free};
     for (int i = 0; i < N_CTX; i++)
         if (check_len(c, i, want[i]) != 0)
             return -1;
-    for (int t = 0; t < n_t; t++)
-        if (c->offsets[t + 1] - c->offsets[t] < 3) {
-            PyErr_SetString(PyExc_ValueError, "context: a grid of fewer than 3 points");
-            return -1;
-        }
     c->x = D(X);
     c->omega = D(OMEGA);
     c->inv_mass = D(INV_MASS);
@@ -237,29 +253,28 @@ static int open_ctx(PyObject *tuple, Ctx *c)
             return -1;
         }
     }
-    /* R's products that do not depend on the design, per grid point */
+    /* R's products that do not depend on the design, per host and grid point */
     {
         int per = A == 1 ? 1 : 4;
-        c->pre = PyMem_RawMalloc(sizeof(cplx) * (size_t)(per * n_h * N));
+        c->pre = PyMem_RawMalloc(sizeof(cplx) * (size_t)(per * HG));
         if (c->pre == NULL) {
             PyErr_NoMemory();
             return -1;
         }
-        for (int h = 0; h < n_h; h++)
-            for (Py_ssize_t g = 0; g < N; g++) {
-                cplx *q = c->pre + (h * N + g) * per;
-                cplx u0 = c->u[h * N + g], v0 = c->v[h * N + g];
-                if (A == 1) {
-                    q[0] = cmul(u0, v0);
-                    continue;
-                }
-                cplx u1 = c->u[(n_h + h) * N + g], v1 = c->v[(n_h + h) * N + g];
-                cplx b = c->dd[(n_h + h) * N + g], cc = c->dd[(2 * n_h + h) * N + g];
+        for (Py_ssize_t i = 0; i < HG; i++) {
+            cplx *q = c->pre + i * per;
+            cplx u0 = c->u[i], v0 = c->v[i];
+            if (A == 1) {
                 q[0] = cmul(u0, v0);
-                q[1] = cmul(u1, v1);
-                q[2] = cadd(cmul(cmul(u0, b), v1), cmul(cmul(u1, cc), v0));
-                q[3] = cmul(b, cc);
+                continue;
             }
+            cplx u1 = c->u[HG + i], v1 = c->v[HG + i];
+            cplx b = c->dd[HG + i], cc = c->dd[2 * HG + i];
+            q[0] = cmul(u0, v0);
+            q[1] = cmul(u1, v1);
+            q[2] = cadd(cmul(cmul(u0, b), v1), cmul(cmul(u1, cc), v0));
+            q[3] = cmul(b, cc);
+        }
     }
     return 0;
 }
@@ -293,30 +308,30 @@ static inline cplx kappa_of(double k, double eta, double c, double w)
     return cx(k + 0.0 * c, k * eta + w * c);
 }
 
-/* R / r^2 at grid point g (global index) of host h for the design (k, c, eta) */
-static cplx grid_receptance(const Ctx *c, int h, Py_ssize_t g, const double *k,
+/* R / r^2 at grid point g (global index) and host-grid cell i (cell[t] + h n_f + f) */
+static cplx grid_receptance(const Ctx *c, Py_ssize_t g, Py_ssize_t i, const double *k,
                             const double *cc, const double *eta)
 {
     int A = c->A;
-    Py_ssize_t N = c->N, n_h = c->n_h;
+    Py_ssize_t N = c->N, HG = c->HG;
     cplx comp[MAX_ABS], u[MAX_ABS], v[MAX_ABS], dd[MAX_ABS * MAX_ABS];
     double w = c->omega[g];
     for (int j = 0; j < A; j++) {
         cplx kap = kappa_of(k[j], eta[j], cc[j], w);
         comp[j] = csub(cdiv(cx(1.0, 0.0), kap), cx(c->inv_mass[j * N + g], 0.0));
-        u[j] = c->u[(j * n_h + h) * N + g];
-        v[j] = c->v[(j * n_h + h) * N + g];
+        u[j] = c->u[j * HG + i];
+        v[j] = c->v[j * HG + i];
     }
-    for (int i = 0; i < A * A; i++)
-        dd[i] = c->dd[(i * n_h + h) * N + g];
-    return woodbury(A, c->rr[h * N + g], u, v, dd, comp);
+    for (int q = 0; q < A * A; q++)
+        dd[q] = c->dd[q * HG + i];
+    return woodbury(A, c->rr[i], u, v, dd, comp);
 }
 
 /* |R| at grid point g [m/N], numpy's abs (hypot) */
-static double grid_magnitude(const Ctx *c, int h, Py_ssize_t g, const double *k,
+static double grid_magnitude(const Ctx *c, Py_ssize_t g, Py_ssize_t i, const double *k,
                              const double *cc, const double *eta)
 {
-    cplx r = grid_receptance(c, h, g, k, cc, eta);
+    cplx r = grid_receptance(c, g, i, k, cc, eta);
     return hypot(c->r2 * r.re, c->r2 * r.im);
 }
 
@@ -329,29 +344,29 @@ static double grid_magnitude(const Ctx *c, int h, Py_ssize_t g, const double *k,
                     det = a_0 d_1 - dd01 dd10 P,
                     num = u0 v0 kappa_0 d_1 + u1 v1 kappa_1 a_0 - (u0 dd01 v1 + u1 dd10 v0) P
    (the same R as grid_magnitude's to round-off) */
-static double grid_square(const Ctx *c, int h, Py_ssize_t g, const double *k,
+static double grid_square(const Ctx *c, Py_ssize_t g, Py_ssize_t i, const double *k,
                           const double *cc, const double *eta)
 {
     int A = c->A;
-    Py_ssize_t N = c->N, n_h = c->n_h;
+    Py_ssize_t N = c->N, HG = c->HG;
     double w = c->omega[g];
-    cplx rr = c->rr[h * N + g];
+    cplx rr = c->rr[i];
     cplx k0 = kappa_of(k[0], eta[0], cc[0], w);
     double m0 = c->inv_mass[g];
     cplx al0 = cx(1.0 - m0 * k0.re, -m0 * k0.im);
-    cplx d00 = c->dd[h * N + g];
+    cplx d00 = c->dd[i];
     cplx a0 = cadd(cmul(d00, k0), al0);
     cplx top, den;
     if (A == 1) {
-        const cplx *q = c->pre + (h * N + g);
+        const cplx *q = c->pre + i;
         den = a0;
         top = csub(cmul(rr, den), cmul(q[0], k0));
     } else {
-        const cplx *q = c->pre + (h * N + g) * 4;
+        const cplx *q = c->pre + i * 4;
         cplx k1 = kappa_of(k[1], eta[1], cc[1], w);
         double m1 = c->inv_mass[N + g];
         cplx al1 = cx(1.0 - m1 * k1.re, -m1 * k1.im);
-        cplx d11 = c->dd[(3 * n_h + h) * N + g];
+        cplx d11 = c->dd[3 * HG + i];
         cplx d1 = cadd(cmul(d11, k1), al1);
         cplx P = cmul(k0, k1);
         den = csub(cmul(a0, d1), cmul(q[3], P));
@@ -365,10 +380,11 @@ static double grid_square(const Ctx *c, int h, Py_ssize_t g, const double *k,
 }
 
 /* |R| of host h at log omega x: the modal sum of its own station pairs, then Woodbury */
-static double own_host(const Ctx *c, int h, double x, const double *k, const double *cc,
-                       const double *eta)
+static double own_host(const Ctx *c, int t, int h, double x, const double *k,
+                       const double *cc, const double *eta)
 {
-    int A = c->A, K = c->K, Q = c->Q, r = h / c->n_s, s = h % c->n_s;
+    int A = c->A, K = c->K, Q = c->Q, r = h / c->n_s[t];
+    Py_ssize_t s = c->scaled_at[t] + h % c->n_s[t];
     double w = exp(x), w2 = w * w;
     cplx hq[1 + MAX_ABS + MAX_ABS * MAX_ABS];
     for (int q = 0; q < Q; q++)
@@ -398,14 +414,15 @@ static double own_host(const Ctx *c, int h, double x, const double *k, const dou
 static double peak(const Ctx *c, int t, int h, const double *k, const double *cc,
                    const double *eta, double *mag)
 {
-    Py_ssize_t a = c->offsets[t], n_f = c->offsets[t + 1] - a, N = c->N;
-    const double *band = c->inband + h * N + a;
+    Py_ssize_t a = c->offsets[t], n_f = c->offsets[t + 1] - a;
+    Py_ssize_t cell = c->cell[t] + h * n_f; /* the host's first grid cell */
+    const double *band = c->inband + cell;
     /* the grid in |R|^2 (its maxima are |R|'s); |R| itself where a value counts */
     double band_sq = 0.0;
     Py_ssize_t band_at = -1;
     int has_nan = 0; /* np.max's NaN; the candidates' comparisons leave NaN out */
     for (Py_ssize_t f = 0; f < n_f; f++) {
-        mag[f] = band[f] != 0.0 ? grid_square(c, h, a + f, k, cc, eta) : 0.0;
+        mag[f] = band[f] != 0.0 ? grid_square(c, a + f, cell + f, k, cc, eta) : 0.0;
         if (mag[f] != mag[f])
             has_nan = 1;
         else if (mag[f] > band_sq) {
@@ -415,7 +432,7 @@ static double peak(const Ctx *c, int t, int h, const double *k, const double *cc
     }
     double band_max = has_nan     ? NAN
                       : band_at < 0 ? 0.0
-                                    : grid_magnitude(c, h, a + band_at, k, cc, eta);
+                                    : grid_magnitude(c, a + band_at, cell + band_at, k, cc, eta);
     /* the CANDIDATES largest interior local maxima */
     double val[CANDIDATES];
     Py_ssize_t at[CANDIDATES];
@@ -442,12 +459,12 @@ static double peak(const Ctx *c, int t, int h, const double *k, const double *cc
     }
     double best_all = 0.0;
     int valid = 0;
-    double lo = c->lo[t * c->n_h + h], hi = c->hi[t * c->n_h + h];
+    double lo = c->lo[c->host_at[t] + h], hi = c->hi[c->host_at[t] + h];
     for (int i = 0; i < n; i++) {
         if (!(val[i] > 0.0))
             continue;
         valid = 1;
-        double best = grid_magnitude(c, h, a + at[i], k, cc, eta);
+        double best = grid_magnitude(c, a + at[i], cell + at[i], k, cc, eta);
         double xc = c->x[a + at[i]], step = c->step[t];
         for (int it = 0; it < REFINE_STEPS; it++) {
             double y[3], ly[3];
@@ -455,7 +472,7 @@ static double peak(const Ctx *c, int t, int h, const double *k, const double *cc
             double ymax = -INFINITY;
             for (int j = 0; j < 3; j++) {
                 double p = clampd(pts[j], lo, hi);
-                y[j] = own_host(c, h, p, k, cc, eta);
+                y[j] = own_host(c, t, h, p, k, cc, eta);
                 ly[j] = log(nmax(y[j], 1e-300));
                 ymax = j == 0 ? y[j] : nmax(ymax, y[j]);
             }
@@ -471,7 +488,7 @@ static double peak(const Ctx *c, int t, int h, const double *k, const double *cc
             xc = clampd(xc + shift, lo, hi);
             step = 0.25 * step;
         }
-        best = nmax(best, own_host(c, h, xc, k, cc, eta));
+        best = nmax(best, own_host(c, t, h, xc, k, cc, eta));
         best_all = nmax(best_all, best);
     }
     return valid ? best_all : band_max;
@@ -503,8 +520,8 @@ static void peaks_of(const Ctx *c, const double *z, double *out, double *mag)
     double k[MAX_ABS], cc[MAX_ABS], eta[MAX_ABS];
     design_of(c, z, k, cc, eta);
     for (int t = 0; t < c->n_t; t++)
-        for (int h = 0; h < c->n_h; h++)
-            out[t * c->n_h + h] = peak(c, t, h, k, cc, eta, mag);
+        for (int h = 0; h < c->n_h[t]; h++)
+            out[c->host_at[t] + h] = peak(c, t, h, k, cc, eta, mag);
 }
 
 static double objective(const Ctx *c, const double *z, double *mag, double *peaks)
@@ -513,8 +530,9 @@ static double objective(const Ctx *c, const double *z, double *mag, double *peak
     double total = 0.0;
     for (int t = 0; t < c->n_t; t++) {
         double worst = -INFINITY;
-        for (int h = 0; h < c->n_h; h++) {
-            double v = log(peaks[t * c->n_h + h] / c->reference[t * c->n_h + h]);
+        for (int h = 0; h < c->n_h[t]; h++) {
+            Py_ssize_t at = c->host_at[t] + h;
+            double v = log(peaks[at] / c->reference[at]);
             worst = h == 0 ? v : nmax(worst, v);
         }
         total = total + worst;
@@ -678,8 +696,8 @@ static PyObject *py_peaks(PyObject *self, PyObject *args)
         || get_buffer(oobj, &io[1], "out", 1) != 0)
         goto fail;
     Py_ssize_t n_p = length(&io[0]) / c.n_free;
-    if (length(&io[0]) != n_p * c.n_free || length(&io[1]) != n_p * c.n_t * c.n_h) {
-        PyErr_SetString(PyExc_ValueError, "peaks: zs (n_p, n_free), out (n_p, n_t, n_h)");
+    if (length(&io[0]) != n_p * c.n_free || length(&io[1]) != n_p * c.H) {
+        PyErr_SetString(PyExc_ValueError, "peaks: zs (n_p, n_free), out (n_p, hosts)");
         goto fail;
     }
     double *mag = PyMem_RawMalloc(sizeof(double) * (size_t)c.N);
@@ -691,7 +709,7 @@ static PyObject *py_peaks(PyObject *self, PyObject *args)
     double *out = io[1].view.buf;
     Py_BEGIN_ALLOW_THREADS
     for (Py_ssize_t p = 0; p < n_p; p++)
-        peaks_of(&c, zs + p * c.n_free, out + p * c.n_t * c.n_h, mag);
+        peaks_of(&c, zs + p * c.n_free, out + p * c.H, mag);
     Py_END_ALLOW_THREADS
     PyMem_RawFree(mag);
     release(io, 2);
@@ -720,7 +738,7 @@ static PyObject *py_objectives(PyObject *self, PyObject *args)
         PyErr_SetString(PyExc_ValueError, "objectives: zs (n_p, n_free), out (n_p,)");
         goto fail;
     }
-    double *mag = PyMem_RawMalloc(sizeof(double) * (size_t)(c.N + c.n_t * c.n_h));
+    double *mag = PyMem_RawMalloc(sizeof(double) * (size_t)(c.N + c.H));
     if (mag == NULL) {
         PyErr_NoMemory();
         goto fail;
@@ -765,12 +783,12 @@ static PyObject *py_nelder_mead(PyObject *self, PyObject *args)
                         "nelder_mead: simplex (n + 1, n), lower, upper, x_out (n,)");
         goto fail;
     }
-    double *work = PyMem_RawMalloc(sizeof(double) * (size_t)(c.N + c.n_t * c.n_h + 6 * n + 1));
+    double *work = PyMem_RawMalloc(sizeof(double) * (size_t)(c.N + c.H + 6 * n + 1));
     if (work == NULL) {
         PyErr_NoMemory();
         goto fail;
     }
-    double *sim = io[0].view.buf, *fsim = work + c.N + c.n_t * c.n_h;
+    double *sim = io[0].view.buf, *fsim = work + c.N + c.H;
     Fn fn = {&c, work, work + c.N, 0, maxfev};
     int ok;
     Py_BEGIN_ALLOW_THREADS
@@ -793,7 +811,7 @@ fail:
 
 static PyMethodDef METHODS[] = {
     {"peaks", py_peaks, METH_VARARGS,
-     "peaks(context, zs, out)\n\nThe resonance peaks (n_p, n_t, n_h) [m/N] of the designs of "
+     "peaks(context, zs, out)\n\nThe resonance peaks (n_p, hosts of every target) [m/N] of the designs of "
      "free log-parameters zs (n_p, n_free) into out (see dvatool.design.optimise.ckernel)."},
     {"objectives", py_objectives, METH_VARARGS,
      "objectives(context, zs, out)\n\nThe objective of each design zs (n_p, n_free) into out "

@@ -7,16 +7,17 @@ measure of :func:`dvatool.design.optimise.stack.measures`, physics.md §2) and r
 Nelder-Mead of :func:`dvatool.design.optimise.simplex.nelder_mead` on it, step for step, in
 one call: a search costs its evaluations' arithmetic, not a numpy call per step (issue 29:
 ``design`` optimised, ``place``). It covers the searches of absorbers without
-frequency-dependent springs on peak targets on the same hosts (H-infinity, robust or not, any
-response stations) with one or two absorbers installed; the others, and every search where
-the module is not built, take the numpy path. The two agree to round-off (complex division is
-numpy's, Smith's algorithm; the Woodbury forms written out as in
-:mod:`~dvatool.design.optimise.stack`), and the searches are the same, step for step, designs
-equal to the bit on the shipped configs and a generated family
+frequency-dependent springs on peak targets (H-infinity, robust or not, any response
+stations, a robust absorber beside a nominal one) with one or two absorbers installed; the
+others, and every search where the module is not built, take the numpy path. The two agree
+to round-off (complex division is numpy's, Smith's algorithm; the Woodbury forms written out
+as in :mod:`~dvatool.design.optimise.stack`), and the searches are the same, step for step,
+designs equal to the bit on the shipped configs and a generated family
 (tests/identities/test_optimise_ckernel.py). Three or more absorbers stay on numpy: their
-Woodbury form is a LAPACK solve whose round-off C does not reproduce, and a joint search of
-three absorbers can follow round-off to another ridge (0.003-0.9 dB apart on 3 of 14
-generated three-absorber wheelsets when C solved them).
+Woodbury form is a LAPACK solve whose round-off C does not reproduce, and with a C solve 3 of
+14 generated three-absorber wheelsets ended 0.003-0.9 dB from the numpy search (the numpy
+search of the worst of them is unchanged by a 1e-13 change of its start: not understood, so
+not used).
 
 :data:`ENABLED` False switches the C path off (the benchmarks' and tests' baseline).
 """
@@ -53,51 +54,40 @@ def _flat(a: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float64)
 
 
-def _grid_context(st: Stack) -> tuple[np.ndarray, ...]:
-    """The design-independent arrays of a one-member stack (cached on it), in ``_cpeak.c``'s
-    order: dims (without the free count), offsets, x, omega, 1 / (omega^2 J_a), the Woodbury
-    blocks rr (n_h, N), u, v (n_abs, n_h, N), dd (n_abs, n_abs, n_h, N), the band masks
-    (n_h, N), log band edges (n_t, n_h), grid steps (n_t,), None for the references (n_t,
-    n_h; :func:`context` gives the targets'), omega_k^2
-    and 2 zeta_k omega_k of the scaled hosts (n_s, n_modes), the modal pair weights (n_r,
-    n_modes, Q), the inertias (n_abs,)."""
+def _target_context(st: Stack) -> tuple[np.ndarray, ...]:
+    """The design-independent arrays of a one-target, one-member stack (cached on it):
+    x, omega, 1 / (omega^2 J_a) (n_abs, n_f), the Woodbury blocks rr (n_h, n_f), u, v
+    (n_abs, n_h, n_f), dd (n_abs, n_abs, n_h, n_f), the band mask (n_h, n_f), log band edges
+    (n_h,) twice, the grid step, omega_k^2 and 2 zeta_k omega_k of the scaled hosts (n_s,
+    n_modes), the number of scaled hosts."""
     parts = st.parts if st.parts is not None else {}
     st.parts = parts
     found = parts.get("c_context")
     if found is not None:
         return found
-    rc, rd, dd, dc = st.blocks  # (1, n_r, n_s, N, ., .)
+    rc, rd, dd, dc = st.blocks  # (1, n_r, n_s, n_f, ., .)
     n_r, n_s, n = rc.shape[1], rc.shape[2], rc.shape[3]
     n_a = st.inertia.shape[-1]
     n_h = n_r * n_s
+    (t,) = st.targets
     omega = st.omega[0, 0]
-    rr = rc[0, ..., 0, 0].reshape(n_h, n)
-    u = np.moveaxis(rd[0, ..., 0, :].reshape(n_h, n, n_a), -1, 0)
-    v = np.moveaxis(dc[0, ..., :, 0].reshape(n_h, n, n_a), -1, 0)
-    d = np.moveaxis(
-        np.broadcast_to(dd[0], (n_r, n_s, n, n_a, n_a)).reshape(n_h, n, n_a, n_a), (-2, -1), (0, 1)
-    )
-    sizes = [t.x.shape[-1] for t in st.targets]
+    d = np.broadcast_to(dd[0], (n_r, n_s, n, n_a, n_a)).reshape(n_h, n, n_a, n_a)
     wk = st.host_omega
     found = (
-        np.array([n_a, wk.shape[1], n_r, n_s, len(st.targets)], dtype=float),
-        np.concatenate([[0], np.cumsum(sizes)]).astype(float),
-        _flat(np.concatenate([t.x[0] for t in st.targets])),
-        _flat(omega),
-        _flat(1.0 / (omega[None, :] ** 2 * st.inertia[0][:, None])),
-        _flat(rr),
-        _flat(u),
-        _flat(v),
-        _flat(d),
-        _flat(np.concatenate([t.inband[0] for t in st.targets], axis=-1).astype(float)),
-        _flat(np.stack([t.lo[0] for t in st.targets])),
-        _flat(np.stack([t.hi[0] for t in st.targets])),
-        _flat(np.array([t.step[0] for t in st.targets])),
-        None,  # the references: the targets' own (context), the stack's may predate them
-        _flat(wk**2),
-        _flat((2.0 * st.damping)[None, :] * wk),
-        _flat(st.weights[0].real),
-        _flat(st.inertia[0]),
+        t.x[0],
+        omega,
+        1.0 / (omega[None, :] ** 2 * st.inertia[0][:, None]),
+        rc[0, ..., 0, 0].reshape(n_h, n),
+        np.moveaxis(rd[0, ..., 0, :].reshape(n_h, n, n_a), -1, 0),
+        np.moveaxis(dc[0, ..., :, 0].reshape(n_h, n, n_a), -1, 0),
+        np.moveaxis(d, (-2, -1), (0, 1)),
+        t.inband[0].astype(float),
+        t.lo[0],
+        t.hi[0],
+        t.step[0],
+        wk**2,
+        (2.0 * st.damping)[None, :] * wk,
+        n_s,
     )
     parts["c_context"] = found
     return found
@@ -110,15 +100,14 @@ def context(
 ) -> tuple[np.ndarray, ...] | None:
     """The ``_cpeak`` context of a search (its problem's current parameters, the free ones
     as ``apply_batch`` sets them), or None where the search takes the numpy path: the module
-    not built or switched off, a frequency-dependent spring, an H2 target, targets on
-    different hosts, more than :data:`MAX_ABSORBERS` absorbers."""
+    not built or switched off, a frequency-dependent spring, an H2 target, more than
+    :data:`MAX_ABSORBERS` absorbers. Each target keeps its own hosts (a robust target's scaled
+    hosts beside a nominal one's)."""
     if not (AVAILABLE and ENABLED) or not targets:
         return None
     if problem.laws or any(s is not None for s in problem.fixed):
         return None
     if any(f.spring is not None for f in free) or any(t.criterion != "peak" for t in targets):
-        return None
-    if len({t.scales.tobytes() for t in targets}) != 1:
         return None
     n_a = len(problem.stations)
     n_free = sum(f.size for f in free)
@@ -126,20 +115,47 @@ def context(
         return None
     if any(t.x.size < 3 for t in targets):
         return None
-    st = problem.peak_stack(list(targets))
-    grid = _grid_context(st)
+    parts = [_target_context(problem.peak_stack([t])) for t in targets]
+    st = problem.peak_stack([targets[0]])
+    weights = st.weights[0]  # (n_r, n_modes, Q), the same for every target
+
+    def joined(i: int, axis: int = 0) -> np.ndarray:
+        return _flat(np.concatenate([np.reshape(p[i], np.shape(p[i])) for p in parts], axis=axis))
+
+    def by_cell(i: int) -> np.ndarray:
+        """(..., n_h, n_f) blocks of every target, their cells joined on the last axis."""
+        lead = np.shape(parts[0][i])[:-2]
+        return _flat(np.concatenate([np.reshape(p[i], lead + (-1,)) for p in parts], axis=-1))
+
     k, c, eta = (np.asarray(p, dtype=float) for p in problem.params[:3])
     rows = []
     for f in free:
         rows.append((f.index, 0.0, f.k0))
         rows.append((f.index, 1.0, f.c0))
-    dims = np.concatenate([grid[0], [n_free, st.r2]])
-    reference = _flat(np.stack([np.broadcast_to(t.reference, t.lo.shape) for t in targets]))
+    sizes = [t.x.size for t in targets]
+    reference = np.concatenate([np.broadcast_to(t.reference, t.lo.shape) for t in targets])
     return (
-        dims,
-        *grid[1:13],
-        reference,
-        *grid[14:],
+        np.array(
+            [n_a, st.host_omega.shape[1], len(problem.responses), len(targets), n_free, st.r2]
+        ),
+        np.concatenate([[0], np.cumsum(sizes)]).astype(float),
+        np.array([p[13] for p in parts], dtype=float),
+        joined(0),
+        joined(1),
+        joined(2, axis=1),
+        by_cell(3),
+        by_cell(4),
+        by_cell(5),
+        by_cell(6),
+        by_cell(7),
+        joined(8),
+        joined(9),
+        _flat(np.array([p[10] for p in parts], dtype=float)),
+        _flat(reference),
+        joined(11),
+        joined(12),
+        _flat(weights.real),
+        _flat(st.inertia[0]),
         _flat(k),
         _flat(c),
         _flat(eta),
@@ -155,13 +171,14 @@ def objectives(ctx: tuple[np.ndarray, ...], zs: np.ndarray) -> np.ndarray:
     return out
 
 
-def peaks(ctx: tuple[np.ndarray, ...], zs: np.ndarray) -> np.ndarray:
-    """The resonance peaks (n_p, n_t, n_h) [m/N] of each design ``zs`` (n_p, n_free)."""
+def peaks(ctx: tuple[np.ndarray, ...], zs: np.ndarray) -> list[np.ndarray]:
+    """The resonance peaks [m/N] of each design ``zs`` (n_p, n_free): one array (n_p, n_h)
+    per target."""
     zs = _flat(np.atleast_2d(zs))
-    n_t, n_h = int(ctx[0][4]), int(ctx[0][2] * ctx[0][3])
-    out = np.empty((zs.shape[0], n_t, n_h))
+    n_h = (ctx[2] * ctx[0][2]).astype(int)
+    out = np.empty((zs.shape[0], int(n_h.sum())))
     _cpeak.peaks(ctx, zs, out)
-    return out
+    return np.split(out, np.cumsum(n_h)[:-1], axis=1)
 
 
 def nelder_mead(
