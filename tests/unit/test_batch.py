@@ -16,6 +16,7 @@ from dvatool.batch import run as batch
 from dvatool.batch.jobs import config_ids, expand_paths, make_jobs
 from dvatool.batch.run import run_batch
 from dvatool.cli import app
+from dvatool.config import load_config
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 BENCH = (CONFIGS / "ltn_inrets_bench.toml").read_text()
@@ -289,9 +290,12 @@ def test_a_real_ctrl_c_stops_a_process_pool_promptly(tree, tmp_path):
     exe = str(sibling) if sibling.exists() else shutil.which("dvatool")
     if exe is None:
         pytest.skip("the dvatool command is not installed")
-    (tree / "failing" / "a_slow.toml").write_text(
-        (CONFIGS / "metro_wheelset.toml").read_text().replace("elements = 10", "elements = 3000")
+    slow = tree / "failing" / "a_slow.toml"  # ~13 s: the schema's most elements per shaft
+    slow.write_text(
+        (CONFIGS / "metro_wheelset.toml").read_text().replace("elements = 10", "elements = 1000")
     )
+    load_config(slow)  # a valid config, so that it runs (3000 elements failed at once, and the
+    # test then raced the other configs, which the faster optimiser lost under load)
     out, err = tmp_path / "out", tmp_path / "stderr.txt"
     with err.open("w") as stderr:
         proc = subprocess.Popen(
