@@ -112,3 +112,23 @@ def test_csv_and_json_keep_every_figure(batch):
     assert header == ["config", "file", "status", "failed", "not_evaluated", *figures, "message"]
     payload = json.loads(summary_json(batch))
     assert payload["configs"][0]["figures"]["min_fatigue_life_hours"] == 6.397504555e20
+
+
+@pytest.mark.parametrize("width", [72, 80])
+def test_a_long_config_name_folds_instead_of_breaking_the_table(batch, width):
+    """The trial's 42-character config name at 80 columns: the name folds in its cell, the
+    table stays a table (it was printed as one block per config)."""
+    name = "metro_line_4_motor_wheelset_variant_b_2026"
+    records = [dict(batch.records[0], config=name), *batch.records[1:3]]
+    buf = io.StringIO()
+    print_tables(
+        [summary_table(BatchResult(records=records, not_run=[]))],
+        Console(file=buf, width=width, soft_wrap=False),
+    )
+    text = buf.getvalue()
+    assert max(len(line) for line in text.splitlines()) <= width
+    assert "(1 of 3)" not in text
+    cells = "".join(
+        line.split("│")[1].strip() for line in text.splitlines() if line.startswith("│")
+    )
+    assert name in cells  # every character of the name, folded over its cell's lines

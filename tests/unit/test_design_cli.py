@@ -162,3 +162,19 @@ def test_public_api_names_resolve():
 
     for name in dvatool.__all__:
         assert getattr(dvatool, name) is not None, name
+
+
+def test_a_response_station_at_a_node_of_a_targeted_mode_is_an_error(tmp_path):
+    """The mode does not show in the receptance at a node: its attenuation is not defined
+    (the trial's brake at mode 1's node gave '15.43 dB' and a search run to its bounds)."""
+    text = (
+        Path(BENCH)
+        .read_text()
+        .replace('response_station = "wheel_left"', 'response_station = ["wheel_left", "gear"]')
+    )
+    cfg = tmp_path / "node.toml"
+    cfg.write_text(text)
+    res = invoke("design", str(cfg))
+    assert res.exit_code == 2
+    assert 'wheelset.response_station: "gear" is at a node of mode 1' in res.stderr
+    assert "Traceback" not in res.output

@@ -184,7 +184,7 @@ def summary_table(result: BatchResult) -> Any:
         for j in result.not_run
     ]
     columns = [
-        Column("config", "config", "s"),
+        Column("config", "config", "s", wrap=True),
         Column("status", "status", "s"),
         Column("criteria", "criteria passed", "s"),
         Column("attenuation", "attenuation [dB] by mode", "s"),

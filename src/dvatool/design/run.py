@@ -85,6 +85,7 @@ def design_search(
     warnings: list[str] = []
     absorbers: list[Absorber] = []
     torsional = model.torsional_mode_numbers
+    checked: set[int] = set()  # the modes whose response stations were checked
     for i, spec in enumerate(config.absorbers):
         where = f"absorbers[{i}]"
         if spec.mode not in torsional:
@@ -111,6 +112,19 @@ def design_search(
                 )
             )
             continue
+        for r in response_stations(config) if spec.mode not in checked else ():
+            at_r = model.modal_amplitude_ratio(spec.mode, r)
+            if at_r < NODE_TOLERANCE:
+                problems.append(
+                    Problem(
+                        "wheelset.response_station",
+                        f'"{r}" is at a node of mode {spec.mode}, which {where} targets (modal '
+                        f"amplitude {at_r:.1e} of the largest): the mode does not show in the "
+                        "receptance there, so its attenuation is not defined; evaluate it "
+                        f'where the wheel rolls, or at "{best}"',
+                    )
+                )
+        checked.add(spec.mode)
         if ratio < NEAR_NODE:
             warnings.append(
                 f'{where}.station: "{spec.station}" is near a node of mode {spec.mode} '
@@ -240,13 +254,17 @@ class DesignResult:
         return rolling_receptance_with(self.model, omega, station or self.station, absorbers)
 
     def frequency_grid_hz(self, points: int = 2000) -> np.ndarray:
-        """Log grid covering every targeted band (or the first torsion's), with every peak
-        used. [Hz]"""
-        targets = [m.frequency_hz for m in self.modes] or [
-            f
-            for f, n in zip(self.model.frequencies_hz, self.model.mode_numbers, strict=True)
-            if n == 1
-        ]
+        """Log grid covering every targeted band (without absorbers: every mode the result
+        lists, else the first torsion's), with every peak used. [Hz]"""
+        targets = (
+            [m.frequency_hz for m in self.modes]
+            or [m.frequency_hz for m in self.untreated]
+            or [
+                f
+                for f, n in zip(self.model.frequencies_hz, self.model.mode_numbers, strict=True)
+                if n == 1
+            ]
+        )
         lo, hi = 0.4 * min(targets), 2.5 * max(targets)
         grid = np.geomspace(lo, hi, points)
         every = [m for ms in self.by_station.values() for m in ms] or self.modes

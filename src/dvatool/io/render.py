@@ -29,6 +29,7 @@ class Column:
     key: str
     header: str
     fmt: str = ".5g"
+    wrap: bool = False  # text whose values may fold (a name) when the table does not fit
 
 
 @dataclass(frozen=True)
@@ -104,11 +105,18 @@ def print_tables(tables: Sequence[Table], console: Any) -> None:
         rich_table = RichTable(title=Text(t.title), title_justify="left", header_style="bold")
         natural, least = _widths(t)
         fixed = _table_width(natural) > console.width  # then headers wrap at spaces
+        slack = console.width - _table_width(least)
+        for i, c in enumerate(t.columns):  # a folding column takes the room left
+            if c.wrap and slack > 0:
+                grow = min(slack, natural[i] - least[i])
+                least[i] += grow
+                slack -= grow
         for c, width in zip(t.columns, least, strict=True):
             rich_table.add_column(
                 Text(c.header),
                 justify="left" if c.fmt == "s" else "right",
                 width=width if fixed else None,
+                overflow="fold" if c.wrap else "ellipsis",
             )
         for row in t.rows:
             rich_table.add_row(*[Text(_cell(row.get(c.key), c.fmt)) for c in t.columns])
@@ -120,16 +128,21 @@ def print_tables(tables: Sequence[Table], console: Any) -> None:
             console.print(Text(note))
 
 
+WRAP_WIDTH = 24  # the narrowest a folding column (Column.wrap) gets [characters]
+
+
 def _widths(t: Table) -> tuple[list[int], list[int]]:
     """Each column's width with its header on one line, and with the header wrapped at spaces
-    (values are never broken). [characters]"""
+    (values are never broken, but those of a ``wrap`` column fold beyond
+    :data:`WRAP_WIDTH`). [characters]"""
     from rich.cells import cell_len
 
     natural, least = [], []
     for c in t.columns:
         values = max((cell_len(_cell(row.get(c.key), c.fmt)) for row in t.rows), default=0)
         natural.append(max(cell_len(c.header), values))
-        least.append(max(max((cell_len(w) for w in c.header.split()), default=0), values))
+        fold = min(values, WRAP_WIDTH) if c.wrap else values
+        least.append(max(max((cell_len(w) for w in c.header.split()), default=0), fold))
     return natural, least
 
 
@@ -150,7 +163,7 @@ def _print_rows(t: Table, console: Any) -> None:
             show_header=False,
         )
         block.add_column(style="bold")
-        block.add_column(justify="right")
+        block.add_column(justify="right", overflow="fold")  # a long value folds, whole
         for c in t.columns:
             block.add_row(Text(c.header), Text(_cell(row.get(c.key), c.fmt)))
         console.print(block)
