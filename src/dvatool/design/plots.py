@@ -217,7 +217,8 @@ def equal_peak_versions(result: DesignResult) -> list[Absorber]:
 
 @shared
 def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
-    """|R_xx| in each targeted band: without absorbers, equal peak, optimised."""
+    """|R_xx| in each targeted band: without absorbers, equal peak, optimised; with several
+    response stations each band at the mode's worst one (the station of its figure)."""
     from dvatool.design.optimise import scaled_model
 
     plt = pyplot_module()
@@ -227,27 +228,30 @@ def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
         1, max(len(modes), 1), figsize=(max(6.4, 4.6 * len(modes)), 4.4), layout="constrained"
     )
     axes = np.atleast_1d(axes)
+    several = len(result.response_stations) > 1
     for ax, mode in zip(axes, modes, strict=False):
         lo, hi = mode.band_hz
         f = np.geomspace(lo, hi, points)
         w = TWO_PI * f
+        # the station whose figure the panel gives: the worst response station of the mode
+        station = mode.station if several and mode.station else result.station
         ax.semilogx(
             f,
-            db(result.receptance(f, with_absorbers=False)),
+            db(result.receptance(f, with_absorbers=False, station=station)),
             ":",
             color="0.25",
             label="without absorber",
         )
         ax.semilogx(
             f,
-            db(rolling_receptance_with(result.model, w, result.station, start)),
+            db(rolling_receptance_with(result.model, w, station, start)),
             "--",
             color="tab:blue",
             label=f"{with_absorbers(len(start))} (equal peak)",
         )
         ax.semilogx(
             f,
-            db(result.receptance(f)),
+            db(result.receptance(f, station=station)),
             "-",
             color="tab:red",
             label=f"{with_absorbers(len(result.absorbers))} (optimised)",
@@ -267,7 +271,7 @@ def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
                 (1 + delta, ":", "tab:purple"),
             ):
                 model = scaled_model(result.model, s)
-                r = rolling_receptance_with(model, w, result.station, result.absorbers)
+                r = rolling_receptance_with(model, w, station, result.absorbers)
                 ax.semilogx(
                     f,
                     db(r),
@@ -278,7 +282,8 @@ def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
                 )
         methods = ", ".join(sorted({a.method for a in result.absorbers if a.mode == mode.mode}))
         att = "-" if mode.attenuation_db is None else f"{mode.attenuation_db:.2f} dB"
-        ax.set_title(f"mode {mode.mode} ({methods}): {att}", fontsize=10)
+        at = f" at {station}" if several else ""
+        ax.set_title(f"mode {mode.mode} ({methods}){at}: {att}", fontsize=10)
         plain_log_ticks(ax)
         ax.set_xlabel("frequency [Hz]")
         ax.set_ylabel("|R_xx| [dB re 1 m/N]")
@@ -298,7 +303,13 @@ def plot_optimisation(result: DesignResult, points: int = 2000) -> Figure:
     )
     fig.suptitle(
         wrap_title(
-            fig, f"{result.name or 'wheelset'}\noptimised absorbers, receptance at {result.station}"
+            fig,
+            f"{result.name or 'wheelset'}\noptimised absorbers, receptance at "
+            + (
+                "each mode's worst response station"
+                if len(result.response_stations) > 1
+                else result.station
+            ),
         ),
         fontsize=10,
     )
