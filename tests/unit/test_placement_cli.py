@@ -75,3 +75,15 @@ def test_bad_options_one_line_exit_2(args, message):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: ") and message in lines[0], r.stderr
     assert r.stdout == "" and "Traceback" not in r.output
+
+
+def test_optimised_candidates_say_whether_their_search_converged():
+    """A JSON reader can tell which candidates stopped at a bound (the trial: neither
+    converged nor evaluations was there); the configured station's count is design's."""
+    optimised = BENCH.with_name("ltn_inrets_bench_optimised.toml")
+    r = invoke("place", optimised, "-f", "json")
+    a1 = json.loads(r.stdout)["absorbers"][0]
+    here = {c["station"]: c for c in a1["candidates"]}["wheel_left"]
+    assert here["converged"] is True and "convergence_message" not in here
+    design = invoke("design", optimised, "-f", "json")
+    assert here["evaluations"] == json.loads(design.stdout)["absorbers"][0]["evaluations"]

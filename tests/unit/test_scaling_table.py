@@ -222,9 +222,8 @@ def _payloads() -> list[dict]:
     from dvatool.placement.report import PlacementReport
     from dvatool.placement.study import run_placement
 
-    out.append(
-        PlacementReport(run_placement(load_config(CONFIGS / "ltn_inrets_bench.toml"))).payload()
-    )
+    for name in ("ltn_inrets_bench.toml", "ltn_inrets_bench_optimised.toml"):  # + searches
+        out.append(PlacementReport(run_placement(load_config(CONFIGS / name))).payload())
     out += _measured_payloads()
     out.append(_bending_payload())
     return out

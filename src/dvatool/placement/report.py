@@ -40,6 +40,11 @@ def candidate_record(c: Candidate) -> dict[str, Any]:
             "by_station": {s: _keyed(v) for s, v in c.by_station.items()},
         }
     )
+    if a.optimisation is not None:  # the candidate's search: did it converge, at what cost
+        rec["converged"] = a.optimisation.converged
+        rec["evaluations"] = a.optimisation.evaluations
+        if not a.optimisation.converged:
+            rec["convergence_message"] = a.optimisation.convergence_message
     return rec
 
 

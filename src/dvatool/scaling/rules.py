@@ -163,6 +163,7 @@ RESULT_RULES: tuple[Rule, ...] = (
     Rule("json", "absorbers[].candidates[].worst_attenuation_db", LEVEL),
     Rule("json", "absorbers[].candidates[].change_db.*", LEVEL),
     Rule("json", "absorbers[].candidates[].by_station.*.*", LEVEL),
+    Rule("json", "absorbers[].candidates[].evaluations", COUNT),
     Rule("json", "best_combination.attenuation_db.*", LEVEL),
     Rule("json", "best_combination.worst_attenuation_db", LEVEL),
     Rule("json", "best_combination.combinations", COUNT),
