@@ -13,8 +13,10 @@ or two response stations; nominal and robust targets; joint or one by one):
 - a whole optimisation (``optimise_absorbers``) gives the same designs (k_a, c_a to 1e-12
   relative), the same evaluation counts and the same figures (1e-9 dB) on either path;
 - a joint objective of a robust target (scaled hosts) beside a nominal one is the numpy one;
-- the searches C does not cover take the numpy path (no context): H2, a material spring, three
-  absorbers.
+- three absorbers (Gaussian elimination in C, LAPACK on numpy) give the same objective and
+  designs; on two generated three-absorber wheelsets the numpy objective of 8 or more designs
+  at once had missed the highest peak (a coarse first pass, now off);
+- the searches C does not cover take the numpy path (no context): H2, a material spring.
 """
 
 from __future__ import annotations
@@ -54,8 +56,9 @@ def numpy_path():
     ckernel.ENABLED = True
 
 
-def generated(seed: int) -> tuple[dict, list[Goal], bool]:
-    """One wheelset of the family (module docstring): config dict, goals, joint."""
+def generated(seed: int, absorbers: int = 2) -> tuple[dict, list[Goal], bool]:
+    """One wheelset of the family (module docstring): config dict, goals, joint; up to
+    ``absorbers`` absorbers."""
     rng = np.random.default_rng(seed)
     n = int(rng.integers(2, 5))
     f = np.sort(rng.uniform(30.0, 600.0, n))
@@ -79,12 +82,12 @@ def generated(seed: int) -> tuple[dict, list[Goal], bool]:
             }
         )
     first = 1 if modes[0]["frequency"] == 0.0 else 0
-    absorbers = []
-    for j in range(int(rng.integers(1, 3))):
+    specs = []
+    for j in range(int(rng.integers(1, absorbers + 1))):
         mode = int(rng.integers(1, min(n, 2) + 1))
         shape = modes[first + mode - 1]["shape"]
         station = max(STATIONS, key=lambda s, sh=shape: abs(sh[s]) * rng.uniform(0.5, 1.0))
-        absorbers.append(
+        specs.append(
             {
                 "name": f"A{j + 1}",
                 "mode": mode,
@@ -97,10 +100,10 @@ def generated(seed: int) -> tuple[dict, list[Goal], bool]:
     data = {
         "name": f"generated {seed}",
         "wheelset": {"rolling_radius": 0.46, "response_station": response, "modes": modes},
-        "absorbers": absorbers,
+        "absorbers": specs,
     }
     scatter = 0.05 if rng.random() < 0.2 else 0.0
-    goals = [Goal("h-infinity", frequency_scatter=scatter) for _ in absorbers]
+    goals = [Goal("h-infinity", frequency_scatter=scatter) for _ in specs]
     return data, goals, bool(rng.random() < 0.8)
 
 
@@ -272,14 +275,45 @@ def test_searches_c_does_not_cover_take_the_numpy_path():
         problem.fixed = [None, None]
 
 
-def test_three_absorbers_take_the_numpy_path():
+def _three_absorbers():
+    """The bench with a third absorber, on mode 1 at the other wheel (A1, A2 at the gear, A3)."""
     config = load_config(CONFIGS / "ltn_inrets_bench.toml")
     model = build_model(config)
     start, _ = design_absorbers(config, model)
     third = replace(start[0], name="A3", station="wheel_right", inertia=0.5 * start[0].inertia)
-    absorbers = [*start, third]
-    s = _start(model, absorbers, "wheel_left", {0: Goal()}, None)
-    assert ckernel.context(s.problem, list(s.targets.values()), list(s.free.values())) is None
+    return model, [*start, third]
+
+
+def test_three_absorbers_objective_is_the_full_grid_measure():
+    model, absorbers = _three_absorbers()
+    s = _start(model, absorbers, "wheel_left", {0: Goal(), 1: Goal(), 2: Goal()}, None)
+    free = [s.free[i] for i in s.chosen]
+    targets = list({s.targets[i].mode: s.targets[i] for i in s.chosen}.values())
+    _check_objective(s.problem, targets, free, np.random.default_rng(9))
+
+
+@pytest.mark.parametrize("seed", [4, 9])
+def test_three_absorber_wheelsets_the_numpy_objective_of_many_designs_is_the_full_grid(seed):
+    """Regression: on these generated three-absorber wheelsets the numpy objective of a batch
+    of 8 or more designs (peak_values' coarse pass, now off) missed the highest peak, 0.3-0.8
+    off in the objective; a joint search of three absorbers asks for 8 at its start."""
+    data, goals, _ = generated(seed, absorbers=3)
+    s = _search(data, goals)[3]
+    free = [s.free[i] for i in s.chosen]
+    targets = list({s.targets[i].mode: s.targets[i] for i in s.chosen}.values())
+    _check_objective(s.problem, targets, free, np.random.default_rng(0))
+
+
+def test_three_absorbers_same_designs_on_both_paths():
+    model, absorbers = _three_absorbers()
+    goals = [Goal(), Goal(), Goal()]
+    c_designs = _designs(model, absorbers, "wheel_left", goals, True)
+    ckernel.ENABLED = False
+    try:
+        numpy_designs = _designs(model, absorbers, "wheel_left", goals, True)
+    finally:
+        ckernel.ENABLED = True
+    _compare(numpy_designs, c_designs)
 
 
 def test_switched_off_means_numpy(numpy_path):

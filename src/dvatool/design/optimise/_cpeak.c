@@ -33,7 +33,7 @@
 
 #define REFINE_STEPS 3
 #define CANDIDATES 3
-#define MAX_ABS 2
+#define MAX_ABS 8
 #define MAX_FREE 64
 
 typedef struct {
@@ -253,8 +253,8 @@ static int open_ctx(PyObject *tuple, Ctx *c)
             return -1;
         }
     }
-    /* R's products that do not depend on the design, per host and grid point */
-    {
+    /* R's products that do not depend on the design, per host and grid point (1-2 absorbers) */
+    if (A <= 2) {
         int per = A == 1 ? 1 : 4;
         c->pre = PyMem_RawMalloc(sizeof(cplx) * (size_t)(per * HG));
         if (c->pre == NULL) {
@@ -284,8 +284,8 @@ static int open_ctx(PyObject *tuple, Ctx *c)
 /* ---------------------------------------------------------------------------------------- */
 
 /* r = rr - u^T (diag(comp) + dd)^-1 v: the one and two absorber forms of stack._woodbury,
-   written out as there (more absorbers take the numpy path, whose solve is LAPACK's: a search
-   of three absorbers on a joint ridge follows round-off, so the two would part) */
+   written out as there; beyond, Gaussian elimination with partial pivoting on |re| + |im|
+   (LAPACK's zgesv, whose round-off it does not reproduce) */
 static cplx woodbury(int A, cplx rr, const cplx *u, const cplx *v, const cplx *dd,
                      const cplx *comp)
 {
@@ -299,8 +299,52 @@ static cplx woodbury(int A, cplx rr, const cplx *u, const cplx *v, const cplx *d
         cplx t1 = cmul(u[1], csub(cmul(a, v[1]), cmul(cc, v[0])));
         return csub(rr, cdiv(cadd(t0, t1), det));
     }
-    return cx(NAN, NAN); /* open_ctx admits one or two absorbers */
+    cplx m[MAX_ABS][MAX_ABS], y[MAX_ABS];
+    for (int i = 0; i < A; i++) {
+        for (int j = 0; j < A; j++)
+            m[i][j] = dd[i * A + j];
+        m[i][i] = cadd(m[i][i], comp[i]);
+        y[i] = v[i];
+    }
+    for (int col = 0; col < A; col++) {
+        int piv = col;
+        double best = fabs(m[col][col].re) + fabs(m[col][col].im);
+        for (int i = col + 1; i < A; i++) {
+            double s = fabs(m[i][col].re) + fabs(m[i][col].im);
+            if (s > best) {
+                best = s;
+                piv = i;
+            }
+        }
+        if (piv != col) {
+            for (int j = 0; j < A; j++) {
+                cplx t = m[col][j];
+                m[col][j] = m[piv][j];
+                m[piv][j] = t;
+            }
+            cplx t = y[col];
+            y[col] = y[piv];
+            y[piv] = t;
+        }
+        for (int i = col + 1; i < A; i++) {
+            cplx f = cdiv(m[i][col], m[col][col]);
+            for (int j = col + 1; j < A; j++)
+                m[i][j] = csub(m[i][j], cmul(f, m[col][j]));
+            y[i] = csub(y[i], cmul(f, y[col]));
+        }
+    }
+    for (int i = A - 1; i >= 0; i--) {
+        cplx s = y[i];
+        for (int j = i + 1; j < A; j++)
+            s = csub(s, cmul(m[i][j], y[j]));
+        y[i] = cdiv(s, m[i][i]);
+    }
+    cplx s = cx(0.0, 0.0);
+    for (int i = 0; i < A; i++)
+        s = cadd(s, cmul(u[i], y[i]));
+    return csub(rr, s);
 }
+
 
 /* kappa = k (1 + j eta) + j omega c as numpy forms it */
 static inline cplx kappa_of(double k, double eta, double c, double w)
@@ -349,6 +393,11 @@ static double grid_square(const Ctx *c, Py_ssize_t g, Py_ssize_t i, const double
 {
     int A = c->A;
     Py_ssize_t N = c->N, HG = c->HG;
+    if (A > 2) {
+        cplx r = grid_receptance(c, g, i, k, cc, eta);
+        double re = c->r2 * r.re, im = c->r2 * r.im;
+        return re * re + im * im;
+    }
     double w = c->omega[g];
     cplx rr = c->rr[i];
     cplx k0 = kappa_of(k[0], eta[0], cc[0], w);

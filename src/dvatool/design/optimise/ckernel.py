@@ -8,16 +8,14 @@ Nelder-Mead of :func:`dvatool.design.optimise.simplex.nelder_mead` on it, step f
 one call: a search costs its evaluations' arithmetic, not a numpy call per step (issue 29:
 ``design`` optimised, ``place``). It covers the searches of absorbers without
 frequency-dependent springs on peak targets (H-infinity, robust or not, any response
-stations, a robust absorber beside a nominal one) with one or two absorbers installed; the
-others, and every search where the module is not built, take the numpy path. The two agree
-to round-off (complex division is numpy's, Smith's algorithm; the Woodbury forms written out
-as in :mod:`~dvatool.design.optimise.stack`), and the searches are the same, step for step,
-designs equal to the bit on the shipped configs and a generated family
-(tests/identities/test_optimise_ckernel.py). Three or more absorbers stay on numpy: their
-Woodbury form is a LAPACK solve whose round-off C does not reproduce, and with a C solve 3 of
-14 generated three-absorber wheelsets ended 0.003-0.9 dB from the numpy search (the numpy
-search of the worst of them is unchanged by a 1e-13 change of its start: not understood, so
-not used).
+stations, a robust absorber beside a nominal one) with one to :data:`MAX_ABSORBERS` absorbers
+installed; the others (H2, material springs), and every search where the module is not built,
+take the numpy path. The two agree to round-off (complex division is numpy's, Smith's
+algorithm; the one- and two-absorber Woodbury forms written out as in
+:mod:`~dvatool.design.optimise.stack`, Gaussian elimination with partial pivoting beyond,
+where numpy calls LAPACK), and the searches are the same, step for step: designs equal to
+the bit, or within 1e-13 relative, on the shipped configs and a generated family of one to
+three absorbers (tests/identities/test_optimise_ckernel.py).
 
 :data:`ENABLED` False switches the C path off (the benchmarks' and tests' baseline).
 """
@@ -41,7 +39,7 @@ if TYPE_CHECKING:
 
 AVAILABLE = _cpeak is not None
 ENABLED = True  # False: every search takes the numpy path
-MAX_ABSORBERS = 2  # more: the numpy path (module docstring)
+MAX_ABSORBERS = 8  # the C Woodbury solve's limit
 MAX_TARGETS = 64
 MAX_FREE = 64
 

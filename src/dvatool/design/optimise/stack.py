@@ -15,6 +15,7 @@ as in :class:`~dvatool.design.optimise.problem.Target`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -26,7 +27,11 @@ _STENCIL = np.array([-1.0, 0.0, 1.0])
 CANDIDATES = 3  # local maxima refined per band and host
 COARSE = 3  # peak_values' first pass: every COARSE-th grid point
 WINDOWS = 5  # coarse local maxima per band and host whose surroundings get the full grid
-TWO_LEVEL_FROM = 8  # designs per call from which the two passes cost less than one
+# designs per call from which peak_values takes two passes: never. The coarse pass missed the
+# highest peak of some three-absorber wheelsets (generated, tests/identities/
+# test_optimise_ckernel.py: objectives 0.3-0.8 off, 3-7 dB), and a three-absorber joint search
+# asks for 8 designs at its start; the searches run in C on the full grid anyway
+TWO_LEVEL_FROM = math.inf
 
 
 @dataclass
