@@ -294,8 +294,7 @@ def test_a_real_ctrl_c_stops_a_process_pool_promptly(tree, tmp_path):
     slow.write_text(
         (CONFIGS / "metro_wheelset.toml").read_text().replace("elements = 10", "elements = 1000")
     )
-    load_config(slow)  # a valid config, so that it runs (3000 elements failed at once, and the
-    # test then raced the other configs, which the faster optimiser lost under load)
+    load_config(slow)  # a valid config, so that it runs (3000 elements failed at once)
     out, err = tmp_path / "out", tmp_path / "stderr.txt"
     with err.open("w") as stderr:
         proc = subprocess.Popen(
@@ -303,6 +302,9 @@ def test_a_real_ctrl_c_stops_a_process_pool_promptly(tree, tmp_path):
             stdout=subprocess.DEVNULL,
             stderr=stderr,
             start_new_session=True,
+            # Ctrl-C as a terminal delivers it: a test run started in the background by a
+            # non-interactive shell has SIGINT ignored, which the child would inherit
+            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
         )
         deadline = time.monotonic() + 60
         while "[2/" not in err.read_text() and time.monotonic() < deadline:
