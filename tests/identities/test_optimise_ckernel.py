@@ -11,7 +11,9 @@ or two response stations; nominal and robust targets; joint or one by one):
 - C's Nelder-Mead takes the numpy Nelder-Mead's steps: the same evaluation count and the same
   vertex to 1e-12 from the same simplex;
 - a whole optimisation (``optimise_absorbers``) gives the same designs (k_a, c_a to 1e-12
-  relative), the same evaluation counts and the same figures (1e-9 dB) on either path;
+  relative), the same evaluation counts and the same figures (1e-9 dB) on either path, but
+  where a comparison of two values within round-off goes the other way (2 of the 40 slow
+  cases: strict expected failures, with the reason);
 - a joint objective of a robust target (scaled hosts) beside a nominal one is the numpy one;
 - three absorbers (Gaussian elimination in C, LAPACK on numpy) give the same objective and
   designs; on two generated three-absorber wheelsets the numpy objective of 8 or more designs
@@ -238,8 +240,25 @@ def test_generated_wheelsets_give_the_same_designs_on_both_paths(seed):
     _compare(numpy_designs, c_designs)
 
 
+# Where the two paths part: a comparison of two values within round-off goes the other way.
+PART = {
+    45: "both searches stop at a bound (not converged), 4 evaluations apart, the same design "
+    "to 1.4e-15",
+    59: "a robust joint search of two absorbers on one mode ends on a ridge that follows "
+    "round-off on either path: a 1e-14 change of the start moves the robust objective between "
+    "-17.3 and -24.0 dB (numpy path: -23.98, C: -17.27; the nominal attenuation 26.27-26.34 "
+    "dB). The optimiser's, not C's: left open (session note)",
+}
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("seed", range(30, 70))
+@pytest.mark.parametrize(
+    "seed",
+    [
+        pytest.param(s, marks=pytest.mark.xfail(strict=True, reason=PART[s])) if s in PART else s
+        for s in range(30, 70)
+    ],
+)
 def test_more_generated_wheelsets_give_the_same_designs_on_both_paths(seed):
     test_generated_wheelsets_give_the_same_designs_on_both_paths(seed)
 
