@@ -200,3 +200,22 @@ def test_frequency_scatter_accepted_exactly_in_its_range(value):
         parse_config(data, "b.toml")
     lines = info.value.lines()
     assert len(lines) == 1 and "absorbers[0].robust.frequency_scatter" in lines[0]
+
+
+def test_robust_joint_design_of_two_absorbers_on_one_mode_is_warned(tmp_path):
+    """Such a search can end on a ridge that follows round-off (docs/optimisation.md): the
+    user is told to compare with a second run; one robust absorber per mode is not warned."""
+    data = copy.deepcopy(BASE)
+    for spec in data["absorbers"]:
+        spec.update(method="h-infinity", robust={"frequency_scatter": 0.05})
+    single = tmp_path / "one_per_mode.toml"
+    single.write_text(tomli_w.dumps(data))
+    data["absorbers"][1].update(mode=1, station="wheel_right", inertia_ratio=0.02)
+    double = tmp_path / "two_on_mode_1.toml"
+    double.write_text(tomli_w.dumps(data))
+    runner = CliRunner()
+    quiet = runner.invoke(app, ["design", str(single), "-f", "json"])
+    warned = runner.invoke(app, ["design", str(double), "-f", "json"])
+    assert quiet.exit_code == 0 and "ridge" not in quiet.stderr
+    assert warned.exit_code == 0
+    assert "A1, A2: a robust joint design of several absorbers on mode 1" in warned.stderr

@@ -202,6 +202,19 @@ def optimise(
         joint=config.design.joint,
         speculate=speculate,
     )
+    robust_modes: dict[int, list[str]] = {}
+    for g, a in zip(goals, designs, strict=True):
+        if g is not None and g.frequency_scatter > 0.0:
+            robust_modes.setdefault(a.mode, []).append(a.name)
+    for mode, names in robust_modes.items():
+        if len(names) > 1 and config.design.joint:
+            warnings.append(
+                f"{', '.join(names)}: a robust joint design of several absorbers on mode {mode} "
+                "can end on a ridge that follows round-off (a generated case: a 1e-14 change "
+                "of the start moved its worst case by 6.7 dB; docs/optimisation.md): compare "
+                "with a second run from a slightly changed start (e.g. an inertia ratio in "
+                "the 6th digit) before relying on the worst-case figure"
+            )
     for i, a in enumerate(designs):
         done = a.optimisation
         if goals[i] is not None and done is not None and not done.converged:
