@@ -1,23 +1,25 @@
 """The batched peak finder (dvatool.model.fastpeak) against the core's dense-grid peak finder.
 
-Reference: ``dvatool.model.peaks.find_peak`` on ``dvatool.model.receptance.rolling_receptance`` (an
-independent implementation of the same receptance): a log grid spaced by half the smallest
-damping ratio present, then golden-section refinement. Tolerance 0.01 dB (physics.md §2:
-"Peaks must be located to 0.01 dB").
+Reference: ``dvatool.model.peaks.find_resonance_peak`` on
+``dvatool.model.receptance.rolling_receptance`` (an independent implementation of the same
+receptance): a log grid spaced by half the smallest damping ratio present, then golden-section
+refinement; the resonance peak, the highest maximum inside the band (a band edge only when
+there is none), which is what the batched finder returns (physics.md §2). Tolerance 0.01 dB
+(physics.md §2: "Peaks must be located to 0.01 dB").
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from dvatool.design.absorber import equal_peak_design
 from dvatool.model.batch_receptance import receptance, receptance_derivatives
 from dvatool.model.design_batch import DesignBatch, PeakSystem
 from dvatool.model.fastpeak import band_peaks, pole_seeds
-from dvatool.model.peaks import band_edges, find_peak
+from dvatool.model.peaks import band_edges, find_resonance_peak
 from dvatool.model.poles import coupled_poles
 from dvatool.model.receptance import rolling_receptance
 from dvatool.model.wheelset import modal_model
@@ -46,8 +48,11 @@ def _reference_db(model, ja, ka, ca, eta, lo, hi, zmin, stations=None):
             return np.abs(rolling_receptance(model, w, 0))
         return np.abs(rolling_receptance(model, w, 0, stations, ja, ka, ca, eta))
 
-    _, p0 = find_peak(lambda w: mag(w, False), lo, hi, min_damping=zmin / 2)
-    _, p1 = find_peak(lambda w: mag(w, True), lo, hi, min_damping=zmin / 2)
+    # the resonance peak, as the batched finder's (the band maximum, edges included, is another
+    # figure: a random example of this test had its band maximum at the band edge, 4.4 dB above
+    # the one interior peak, which the batched finder gave, rightly)
+    _, p0 = find_resonance_peak(lambda w: mag(w, False), lo, hi, min_damping=zmin / 2)
+    _, p1 = find_resonance_peak(lambda w: mag(w, True), lo, hi, min_damping=zmin / 2)
     return p0, p1
 
 
@@ -94,6 +99,19 @@ def _design(d):
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(designs)
+@example(
+    {
+        "zeta1": 1e-4,
+        "ratio": 2.0,
+        "phi_d": 0.3125,
+        "lam": 0.0625,
+        "tuning": 0.875,
+        "damping": 1e-4,
+        "second": 0.0,
+        "loss": 0.25,
+        "twin_at_response": True,
+    }
+)  # the band maximum at the band's upper edge, 4.4 dB above the resonance peak
 def test_peak_finder_matches_dense_grid(d):
     model, ja, ka, ca, eta, zmin, stations = _design(d)
     lo, hi = band_edges(model, 1)
