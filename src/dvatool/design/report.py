@@ -35,6 +35,7 @@ OPTIMISATION_COLUMNS = [
     Column("attenuation_db", "opt [dB]", ".2f"),
     Column("attenuation_gain_db", "gain [dB]", "+.2f"),
     Column("converged", "converged", "s"),
+    Column("evaluations", "evaluations", "d"),
 ]
 LOSS_FACTOR_COLUMNS = [
     Column("damping_model", "damping model", "s"),
