@@ -27,6 +27,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from dvatool.design.optimise.simplex import MAXFEV, SUCCESS, SimplexResult
+
 try:  # built at install time where a C compiler is there (setup.py)
     from dvatool.design.optimise import _cpeak
 except ImportError:  # pragma: no cover - depends on the install
@@ -46,9 +48,8 @@ MAX_FREE = 64
 
 def _flat(a: np.ndarray) -> np.ndarray:
     """A C-contiguous float64 copy-or-view; complex as (re, im) pairs."""
-    a = np.ascontiguousarray(a)
     if np.iscomplexobj(a):
-        return np.ascontiguousarray(a.astype(complex)).view(np.float64)
+        return np.ascontiguousarray(a, dtype=complex).view(np.float64)
     return np.ascontiguousarray(a, dtype=np.float64)
 
 
@@ -118,7 +119,7 @@ def context(
     weights = st.weights[0]  # (n_r, n_modes, Q), the same for every target
 
     def joined(i: int, axis: int = 0) -> np.ndarray:
-        return _flat(np.concatenate([np.reshape(p[i], np.shape(p[i])) for p in parts], axis=axis))
+        return _flat(np.concatenate([p[i] for p in parts], axis=axis))
 
     def by_cell(i: int) -> np.ndarray:
         """(..., n_h, n_f) blocks of every target, their cells joined on the last axis."""
@@ -192,8 +193,6 @@ def nelder_mead(
     """:func:`dvatool.design.optimise.simplex.nelder_mead` from ``simplex`` (n + 1, n) on
     the context's objective, in C: a
     :class:`~dvatool.design.optimise.simplex.SimplexResult`."""
-    from dvatool.design.optimise.simplex import MAXFEV, SUCCESS, SimplexResult
-
     sim = _flat(np.array(simplex, dtype=float))
     x = np.empty(sim.shape[1])
     fun, nfev, ok = _cpeak.nelder_mead(
